@@ -1,0 +1,63 @@
+"""The ``fishtail-twin`` command line.
+
+Each module in this package that defines ``COMMAND``, ``HELP``, ``add_arguments(parser)``
+and ``run(args) -> int`` is one subcommand; they are found at run time, so adding a
+subcommand is adding a module. Modules import their heavy dependencies (numba, rclpy,
+matplotlib) inside ``run`` so that ``fishtail-twin --help`` stays fast.
+
+Errors derived from :class:`~fishtail_twin.errors.FishtailError` are printed as one line
+and turned into their exit code (2 for bad input); nothing else is caught.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import pkgutil
+import sys
+from collections.abc import Sequence
+
+from fishtail_twin import __version__
+from fishtail_twin.errors import FishtailError
+
+__all__ = ["main", "build_parser"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The top-level parser with every subcommand module found in this package."""
+    parser = argparse.ArgumentParser(
+        prog="fishtail-twin",
+        description="Digital twin of a pump-driven soft robotic fishtail (ROS 2 Jazzy).",
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    parser.add_argument("-v", "--verbose", action="count", default=0, help="more log output")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"{__name__}.{info.name}")
+        if not hasattr(module, "COMMAND"):
+            continue
+        p = sub.add_parser(module.COMMAND, help=module.HELP, description=module.HELP)
+        module.add_arguments(p)
+        p.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; returns the process exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(
+        level=logging.WARNING - 10 * min(args.verbose, 2),
+        format="%(levelname)s %(name)s: %(message)s",
+    )
+    try:
+        return int(args._run(args) or 0)
+    except FishtailError as exc:
+        print(f"fishtail-twin {args.command}: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print(f"fishtail-twin {args.command}: interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,455 @@
+"""Configuration: ROS params-file YAML in ``msgs_config/`` loaded into frozen dataclasses.
+
+Every file has the ROS 2 ``--params-file`` form::
+
+    /fishtail/pump:
+      ros__parameters:
+        amplitude_pa: 300000.0
+        ...
+
+The keys under ``ros__parameters`` are exactly the fields of one dataclass here; a nested
+mapping is a nested dataclass (ROS flattens it to dotted parameter names). All values are
+SI; each field's unit is in its name or in its ``metadata["unit"]``. The YAML files are the
+single source of default values: the dataclasses have no defaults of their own.
+
+Every problem (missing file, YAML syntax, unknown or missing key, wrong type, value out of
+physical range) raises :class:`~fishtail_twin.errors.ConfigError` naming the file and key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import typing
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from fishtail_twin.errors import ConfigError
+
+__all__ = [
+    "RobotConfig",
+    "PumpConfig",
+    "ChainConfig",
+    "HydroConfig",
+    "TopicSpec",
+    "TopicsConfig",
+    "TwinConfig",
+    "CONFIG_FILES",
+    "default_config_dir",
+    "load_config",
+    "load_section",
+    "from_params",
+    "to_params",
+    "write_params_file",
+]
+
+
+# --------------------------------------------------------------------------- field helpers
+def _f(unit: str, check: str | None = None, doc: str = "", choices: tuple = ()) -> Any:
+    """A dataclass field with its unit and range check in ``metadata``.
+
+    ``check`` is one of ``">0"``, ``">=0"``, ``"0..1"`` (closed), ``"int>=1"``; for tuples it
+    applies to every element.
+    """
+    return field(metadata={"unit": unit, "check": check, "doc": doc, "choices": choices})
+
+
+_CHECKS = {
+    ">0": (lambda v: v > 0, "a value > 0"),
+    ">=0": (lambda v: v >= 0, "a value >= 0"),
+    "0..1": (lambda v: 0 <= v <= 1, "a value in [0, 1]"),
+    ">=1": (lambda v: v >= 1, "a value >= 1"),
+}
+
+
+def _validate_fields(obj: Any) -> None:
+    """Range- and choice-check every field of a config dataclass from its metadata."""
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        check = f.metadata.get("check")
+        choices = f.metadata.get("choices") or ()
+        values = value if isinstance(value, tuple) else (value,)
+        for v in values:
+            if isinstance(v, float) and not math.isfinite(v):
+                raise ConfigError(f"expected a finite number, got {v!r}", key=f.name)
+            if check:
+                ok, what = _CHECKS[check]
+                if not ok(v):
+                    unit = f.metadata.get("unit", "")
+                    raise ConfigError(
+                        f"expected {what}{f' (in {unit})' if unit else ''}, got {v!r}", key=f.name
+                    )
+            if choices and v not in choices:
+                raise ConfigError(f"expected one of {list(choices)}, got {v!r}", key=f.name)
+
+
+def _require(cond: bool, key: str, message: str) -> None:
+    if not cond:
+        raise ConfigError(message, key=key)
+
+
+# --------------------------------------------------------------------------- sections
+@dataclass(frozen=True)
+class RobotConfig:
+    """Geometry and materials of the fish (``robot.yaml``).
+
+    Frame (fish body frame, used everywhere): origin at the first tail joint (fore body /
+    tail junction), +x forward toward the nose (the thrust direction), +y to the fish's
+    left, +z up. The fore body spans x in [0, fore_body_length_m]; the tail extends to -x.
+    """
+
+    fore_body_length_m: float = _f("m", ">0", "length of the rigid, meshed fore body")
+    fore_body_width_m: float = _f("m", ">0", "maximum width (y) of the elliptic sections")
+    fore_body_height_m: float = _f("m", ">0", "maximum height (z) of the elliptic sections")
+    n_links: int = _f("1", ">=1", "number of rigid bars (= torsional joints) of the tail")
+    link_length_m: tuple[float, ...] = _f("m", ">0", "length of each bar, root first")
+    tail_height_m: float = _f("m", ">0", "height (z) of the elastic tail")
+    tail_thickness_root_m: float = _f("m", ">0", "tail thickness (y) at the root")
+    tail_thickness_tip_m: float = _f("m", ">0", "tail thickness (y) at the last joint's end")
+    fin_chord_m: float = _f("m", ">0", "caudal fin chord (x), rigid on the last bar")
+    fin_span_m: float = _f("m", ">0", "caudal fin span (z) at its trailing edge")
+    fin_thickness_m: float = _f("m", ">0", "caudal fin thickness (y)")
+    silicone_density_kg_m3: float = _f("kg/m^3", ">0")
+    silicone_youngs_modulus_pa: float = _f("Pa", ">0")
+    water_density_kg_m3: float = _f("kg/m^3", ">0")
+    water_kinematic_viscosity_m2_s: float = _f("m^2/s", ">0")
+
+    def __post_init__(self) -> None:
+        _validate_fields(self)
+        _require(
+            len(self.link_length_m) == self.n_links,
+            "link_length_m",
+            f"expected {self.n_links} lengths (n_links), got {len(self.link_length_m)}",
+        )
+        _require(
+            self.tail_thickness_tip_m <= self.tail_thickness_root_m,
+            "tail_thickness_tip_m",
+            "expected the tail to taper (tip thickness <= root thickness)",
+        )
+
+    @property
+    def tail_length_m(self) -> float:
+        """Length of the elastic tail (sum of the bars), m."""
+        return float(sum(self.link_length_m))
+
+
+PUMP_WAVEFORMS = ("sine", "square", "trapezoid")
+PUMP_MODES = ("harmonic", "direct")
+
+
+@dataclass(frozen=True)
+class PumpConfig:
+    """Hydraulic pump (``pump.yaml``).
+
+    Sign convention: p is the differential chamber pressure, Pa. p > 0 fills the chambers
+    on the fish's left (+y) side, which gives positive joint torques (counter-clockwise about
+    +z) and swings the tail tip toward -y. The rated range bounds |p| (0 to
+    ``rated_pressure_pa``); the sign only says which side is filled.
+    """
+
+    mode: str = _f("", None, "harmonic: waveform generator; direct: follow commands", PUMP_MODES)
+    waveform: str = _f("", None, "shape of the periodic command", PUMP_WAVEFORMS)
+    amplitude_pa: float = _f("Pa", ">=0", "peak of the periodic part")
+    frequency_hz: float = _f("Hz", ">0", "pump cycle frequency")
+    phase_rad: float = _f("rad", None, "phase offset phi of sin(2 pi f t + phi)")
+    bias_pa: float = _f("Pa", None, "constant added to the periodic part")
+    ramp_cycles: float = _f("cycles", ">=0", "length of the smooth start-up ramp")
+    trapezoid_rise_fraction: float = _f("1", "0..1", "rise time / period, trapezoid only")
+    lag_time_constant_s: float = _f("s", ">=0", "first-order hydraulic lag; 0 = ideal")
+    rated_pressure_pa: float = _f("Pa", ">0", "rated maximum |p|; commands are clamped to it")
+
+    def __post_init__(self) -> None:
+        _validate_fields(self)
+        _require(
+            self.trapezoid_rise_fraction <= 0.5,
+            "trapezoid_rise_fraction",
+            f"expected a value in [0, 0.5], got {self.trapezoid_rise_fraction!r}",
+        )
+        _require(
+            self.amplitude_pa + abs(self.bias_pa) <= self.rated_pressure_pa,
+            "amplitude_pa",
+            f"expected amplitude_pa + |bias_pa| <= rated_pressure_pa = {self.rated_pressure_pa:g}"
+            f" Pa, got {self.amplitude_pa:g} + {abs(self.bias_pa):g} Pa",
+        )
+
+
+CHAIN_INTEGRATORS = ("midpoint", "generalized_alpha")
+
+
+@dataclass(frozen=True)
+class ChainConfig:
+    """Bar-spring chain (``chain.yaml``); see :mod:`fishtail_twin.core.chain`.
+
+    The pressure torque on joint i is odd in p:
+    tau_i(p) = sign(p) * sum_k c[i, k] |p|^(k+1), with ``torque_poly_coeffs`` the flat,
+    row-major (n_joints x torque_poly_order) array of c in N*m/Pa^(k+1).
+    """
+
+    n_joints: int = _f("1", ">=1")
+    stiffness_nm_per_rad: tuple[float, ...] = _f("N*m/rad", ">0", "torsional spring per joint")
+    damping_nms_per_rad: tuple[float, ...] = _f("N*m*s/rad", ">=0", "structural damper per joint")
+    torque_poly_order: int = _f("1", ">=1", "order of the pressure-torque polynomial")
+    torque_poly_coeffs: tuple[float, ...] = _f("N*m/Pa^k", None, "flat n_joints x order")
+    dt_s: float = _f("s", ">0", "fixed time step of the chain (and of the coupled twin)")
+    integrator: str = _f("", None, "time integrator", CHAIN_INTEGRATORS)
+    rho_infinity: float = _f("1", "0..1", "spectral radius at infinity (generalized-alpha)")
+
+    def __post_init__(self) -> None:
+        _validate_fields(self)
+        for key in ("stiffness_nm_per_rad", "damping_nms_per_rad"):
+            n = len(getattr(self, key))
+            _require(n == self.n_joints, key, f"expected {self.n_joints} values, got {n}")
+        n = len(self.torque_poly_coeffs)
+        _require(
+            n == self.n_joints * self.torque_poly_order,
+            "torque_poly_coeffs",
+            f"expected n_joints * torque_poly_order = "
+            f"{self.n_joints * self.torque_poly_order} values, got {n}",
+        )
+
+    @property
+    def torque_coeffs(self) -> Any:
+        """Pressure-torque coefficients as an (n_joints, order) NumPy array, N*m/Pa^(k+1)."""
+        import numpy as np
+
+        return np.asarray(self.torque_poly_coeffs, dtype=float).reshape(
+            self.n_joints, self.torque_poly_order
+        )
+
+
+@dataclass(frozen=True)
+class HydroConfig:
+    """Panel method (``hydro.yaml``); see :mod:`fishtail_twin.core.hydro`."""
+
+    free_stream_speed_m_s: float = _f("m/s", ">=0", "towing speed U; 0 = tethered, still water")
+    body_panels_axial: int = _f("1", ">=1", "fore-body panels along x")
+    body_panels_around: int = _f("1", ">=1", "panels around each cross-section (body, tail)")
+    tail_panels_per_link: int = _f("1", ">=1", "tail panels along each bar")
+    fin_panels_chordwise: int = _f("1", ">=1")
+    fin_panels_spanwise: int = _f("1", ">=1")
+    far_field_ratio: float = _f("1", ">0", "point approximations beyond this x panel size")
+    free_wake: bool = _f("", None, "wake vertices convect with the local velocity")
+    wake_max_rows: int = _f("1", ">=1", "rows kept; older rows are dropped (cost bound)")
+    vortex_core_alpha: float = _f("1", ">0", "alpha_L of the core growth model")
+    vortex_core_a1: float = _f("1", ">=0", "a_1 (eddy-viscosity factor) of the core model")
+    vortex_core_initial_radius_m: float = _f("m", ">0", "core radius of a just-shed row")
+
+
+@dataclass(frozen=True)
+class TopicSpec:
+    """One topic: name, message type and QoS."""
+
+    name: str = _f("")
+    type: str = _f("", None, "pkg/msg/Type")
+    reliability: str = _f("", None, "", ("reliable", "best_effort"))
+    durability: str = _f("", None, "", ("volatile", "transient_local"))
+    depth: int = _f("1", ">=1", "history depth (keep last)")
+
+    def __post_init__(self) -> None:
+        _validate_fields(self)
+        _require(self.name.startswith("/"), "name", f"expected an absolute name, got {self.name!r}")
+        _require(self.type.count("/") == 2, "type", f"expected 'pkg/msg/Type', got {self.type!r}")
+
+
+@dataclass(frozen=True)
+class TopicsConfig:
+    """Topic names, types and QoS (``topics.yaml``)."""
+
+    namespace: str = _f("", None, "namespace of every twin node")
+    pressure: TopicSpec = _f("")
+    pressure_command: TopicSpec = _f("")
+    joint_states: TopicSpec = _f("")
+    link_poses: TopicSpec = _f("")
+    clock: TopicSpec = _f("")
+    hydro_wrench: TopicSpec = _f("")
+    hydro_joint_torques: TopicSpec = _f("")
+    hydro_link_wrench: TopicSpec = _f("", None, "name is a prefix; link i is '<name>/link_i'")
+    hydro_markers: TopicSpec = _f("")
+    markers_rate_hz: float = _f("Hz", ">0", "publication rate of the panel/wake markers")
+
+
+# --------------------------------------------------------------------------- whole twin
+#: section name -> (file name, node key in the params file, dataclass)
+CONFIG_FILES: dict[str, tuple[str, str, type]] = {
+    "robot": ("robot.yaml", "/**", RobotConfig),
+    "pump": ("pump.yaml", "/fishtail/pump", PumpConfig),
+    "chain": ("chain.yaml", "/fishtail/dynamics", ChainConfig),
+    "hydro": ("hydro.yaml", "/fishtail/hydro", HydroConfig),
+    "topics": ("topics.yaml", "/**", TopicsConfig),
+}
+
+
+@dataclass(frozen=True)
+class TwinConfig:
+    """All of the twin's configuration, one section per file."""
+
+    robot: RobotConfig
+    pump: PumpConfig
+    chain: ChainConfig
+    hydro: HydroConfig
+    topics: TopicsConfig
+    directory: str = ""
+
+    def __post_init__(self) -> None:
+        if self.chain.n_joints != self.robot.n_links:
+            raise ConfigError(
+                f"expected n_joints = robot n_links = {self.robot.n_links}, "
+                f"got {self.chain.n_joints}",
+                file=str(Path(self.directory) / "chain.yaml"),
+                key="n_joints",
+            )
+
+
+def default_config_dir() -> Path:
+    """``$FISHTAIL_CONFIG`` if set, else the repository's ``msgs_config/``."""
+    env = os.environ.get("FISHTAIL_CONFIG")
+    if env:
+        return Path(env)
+    return Path(__file__).resolve().parent.parent / "msgs_config"
+
+
+def load_config(config_dir: str | os.PathLike | None = None) -> TwinConfig:
+    """Load and check every section from ``config_dir`` (default :func:`default_config_dir`).
+
+    Raises:
+        ConfigError: naming the file and key of the first problem found.
+    """
+    directory = Path(config_dir) if config_dir is not None else default_config_dir()
+    if not directory.is_dir():
+        raise ConfigError(
+            "expected a directory of params files; it does not exist", file=str(directory)
+        )
+    sections = {
+        name: load_section(directory / fname, cls) for name, (fname, _, cls) in CONFIG_FILES.items()
+    }
+    return TwinConfig(**sections, directory=str(directory))
+
+
+T = typing.TypeVar("T")
+
+
+def load_section(path: str | os.PathLike, cls: type[T]) -> T:
+    """Load one params file into ``cls``.
+
+    The file must hold one node key whose value has a ``ros__parameters`` mapping.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise ConfigError("file not found", file=str(path)) from None
+    except OSError as exc:
+        raise ConfigError(f"cannot read: {exc.strerror}", file=str(path)) from None
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise ConfigError(f"YAML syntax error{where}: {problem}", file=str(path)) from None
+    if not isinstance(doc, dict) or len(doc) != 1:
+        raise ConfigError(
+            "expected exactly one '<node>: {ros__parameters: {...}}' entry", file=str(path)
+        )
+    ((node, body),) = doc.items()
+    if not isinstance(body, dict) or not isinstance(body.get("ros__parameters"), dict):
+        raise ConfigError("expected a 'ros__parameters' mapping", file=str(path), key=str(node))
+    try:
+        return from_params(cls, body["ros__parameters"])
+    except ConfigError as exc:
+        raise exc.in_file(str(path)) from None
+
+
+def _type_name(tp: Any) -> str:
+    origin = typing.get_origin(tp)
+    if origin is tuple:
+        return f"a list of {_type_name(typing.get_args(tp)[0])}"
+    return {float: "a number", int: "an integer", str: "a string", bool: "true/false"}.get(
+        tp, getattr(tp, "__name__", str(tp))
+    )
+
+
+def _coerce(value: Any, tp: Any, key: str) -> Any:
+    """Check ``value`` against the annotation ``tp`` and convert it (lists -> tuples)."""
+    origin = typing.get_origin(tp)
+    bad = ConfigError(f"expected {_type_name(tp)}, got {value!r}", key=key)
+    if origin is tuple:
+        if not isinstance(value, (list, tuple)) or not value:
+            raise bad
+        (elem,) = typing.get_args(tp)[:1]
+        return tuple(_coerce(v, elem, key) for v in value)
+    if dataclasses.is_dataclass(tp):
+        if not isinstance(value, Mapping):
+            raise ConfigError(f"expected a mapping of {tp.__name__} fields", key=key)
+        return from_params(tp, value, prefix=f"{key}.")
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise bad
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise bad
+        return value
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise bad
+        return float(value)
+    if tp is str:
+        if not isinstance(value, str):
+            raise bad
+        return value
+    raise TypeError(f"unsupported config field type {tp!r}")  # programming error
+
+
+def from_params(cls: type[T], params: Mapping[str, Any], prefix: str = "") -> T:
+    """Build the dataclass ``cls`` from a ``ros__parameters`` mapping, checking every key."""
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init and f.name != "directory"}
+    unknown = sorted(set(params) - set(fields))
+    if unknown:
+        raise ConfigError(
+            f"unknown key; expected one of: {', '.join(sorted(fields))}",
+            key=prefix + str(unknown[0]),
+        )
+    missing = [name for name in fields if name not in params]
+    if missing:
+        raise ConfigError(
+            f"missing key ({_type_name(hints[missing[0]])} expected)", key=prefix + missing[0]
+        )
+    values = {name: _coerce(params[name], hints[name], prefix + name) for name in fields}
+    try:
+        return cls(**values)
+    except ConfigError as exc:
+        if exc.key and prefix and not exc.key.startswith(prefix):
+            raise ConfigError(exc.message, file=exc.file, key=prefix + exc.key) from None
+        raise
+
+
+def to_params(obj: Any) -> dict[str, Any]:
+    """The inverse of :func:`from_params`: a plain, YAML-ready ``ros__parameters`` mapping."""
+    out: dict[str, Any] = {}
+    for f in dataclasses.fields(obj):
+        if f.name == "directory":
+            continue
+        v = getattr(obj, f.name)
+        if dataclasses.is_dataclass(v):
+            out[f.name] = to_params(v)
+        elif isinstance(v, tuple):
+            out[f.name] = list(v)
+        else:
+            out[f.name] = v
+    return out
+
+
+def write_params_file(obj: Any, path: str | os.PathLike, node: str, header: str = "") -> Path:
+    """Write one config dataclass as a ROS params file ``{node: {ros__parameters: ...}}``."""
+    path = Path(path)
+    body = yaml.safe_dump({node: {"ros__parameters": to_params(obj)}}, sort_keys=False)
+    comment = "".join(f"# {line}\n" for line in header.splitlines())
+    path.write_text(comment + body)
+    return path

@@ -1,0 +1,1 @@
+"""Pure numerics of the twin. Nothing in this package imports rclpy."""

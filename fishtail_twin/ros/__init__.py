@@ -1,0 +1,1 @@
+"""rclpy adapters over :mod:`fishtail_twin.core`: nodes, launcher, recorder, replayer."""

@@ -1,0 +1,19 @@
+# Geometry and materials of the default fish (REFERENCE.md §2). SI units throughout.
+# Body frame: origin at the first tail joint, +x toward the nose (thrust), +y left, +z up.
+/**:
+  ros__parameters:
+    fore_body_length_m: 0.25
+    fore_body_width_m: 0.07
+    fore_body_height_m: 0.10
+    n_links: 4
+    link_length_m: [0.03, 0.03, 0.03, 0.03]
+    tail_height_m: 0.05
+    tail_thickness_root_m: 0.025
+    tail_thickness_tip_m: 0.01
+    fin_chord_m: 0.05
+    fin_span_m: 0.07
+    fin_thickness_m: 0.002
+    silicone_density_kg_m3: 1100.0
+    silicone_youngs_modulus_pa: 750000.0
+    water_density_kg_m3: 1000.0
+    water_kinematic_viscosity_m2_s: 1.0e-6
