@@ -38,6 +38,7 @@ __all__ = [
     "HydroConfig",
     "TopicSpec",
     "TopicsConfig",
+    "RecorderConfig",
     "TwinConfig",
     "CONFIG_FILES",
     "default_config_dir",
@@ -273,6 +274,28 @@ class TopicsConfig:
     markers_rate_hz: float = _f("Hz", ">0", "publication rate of the panel/wake markers")
 
 
+RECORDER_COMPRESSIONS = ("zstd", "lz4", "none")
+RECORDER_TIME_SOURCES = ("sim", "receive")
+
+
+@dataclass(frozen=True)
+class RecorderConfig:
+    """MCAP recorder (``recorder.yaml``); see :mod:`fishtail_twin.ros.recorder`."""
+
+    chunk_size_bytes: int = _f("B", ">=1", "uncompressed size at which a chunk is written")
+    compression: str = _f("", None, "chunk compression", RECORDER_COMPRESSIONS)
+    max_bag_size_bytes: int = _f("B", ">=0", "split to a new file past this size; 0 = never")
+    max_bag_duration_s: float = _f("s", ">=0", "split past this log-time span; 0 = never")
+    time_source: str = _f(
+        "",
+        None,
+        "log time: sim = message stamp / sim clock; receive = wall clock",
+        RECORDER_TIME_SOURCES,
+    )
+    discovery_period_s: float = _f("s", ">0", "how often the graph is scanned for new topics")
+    queue_depth: int = _f("1", ">=1", "history depth of the recorder's subscriptions")
+
+
 # --------------------------------------------------------------------------- whole twin
 #: section name -> (file name, node key in the params file, dataclass)
 CONFIG_FILES: dict[str, tuple[str, str, type]] = {
@@ -281,6 +304,7 @@ CONFIG_FILES: dict[str, tuple[str, str, type]] = {
     "chain": ("chain.yaml", "/fishtail/dynamics", ChainConfig),
     "hydro": ("hydro.yaml", "/fishtail/hydro", HydroConfig),
     "topics": ("topics.yaml", "/**", TopicsConfig),
+    "recorder": ("recorder.yaml", "/fishtail/recorder", RecorderConfig),
 }
 
 
@@ -293,6 +317,7 @@ class TwinConfig:
     chain: ChainConfig
     hydro: HydroConfig
     topics: TopicsConfig
+    recorder: RecorderConfig
     directory: str = ""
 
     def __post_init__(self) -> None:

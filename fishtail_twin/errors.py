@@ -13,6 +13,7 @@ __all__ = [
     "CalibrationError",
     "SimulationError",
     "HydroError",
+    "PartialResultError",
 ]
 
 
@@ -70,3 +71,9 @@ class SimulationError(FishtailError):
 
 class HydroError(SimulationError):
     """The panel method got bad geometry or kinematics, or produced non-finite strengths."""
+
+
+class PartialResultError(FishtailError):
+    """Work stopped part-way through its input (a truncated recording played up to a point)."""
+
+    exit_code = 3
