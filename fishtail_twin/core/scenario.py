@@ -1,0 +1,113 @@
+"""One coupled run as a function: config variant -> twin -> time series -> statistics.
+
+Shared by ``fishtail-twin simulate``, ``sweep``, ``demo`` and the benchmarks.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from fishtail_twin.config import TwinConfig
+from fishtail_twin.core.hydro.loads import HydroModel
+from fishtail_twin.core.twin import Twin, TwinRecord, summarize
+from fishtail_twin.errors import InputError
+
+__all__ = ["WATER_MODELS", "Case", "CaseResult", "make_water", "configure", "run_case"]
+
+#: "panel": the 3D panel method; "standin": the simple slender-body stand-in; "none": air.
+WATER_MODELS = ("panel", "standin", "none")
+
+
+def make_water(cfg: TwinConfig, kind: str = "panel") -> HydroModel | None:
+    """Build the water model named ``kind`` (see :data:`WATER_MODELS`)."""
+    if kind == "none":
+        return None
+    if kind == "panel":
+        from fishtail_twin.core.hydro.fish import FishHydro
+
+        return FishHydro(cfg.robot, cfg.hydro)
+    if kind == "standin":
+        from fishtail_twin.core.hydro.standin import StandInHydro
+
+        return StandInHydro(cfg.robot, cfg.hydro)
+    raise InputError(f"unknown water model {kind!r}; expected one of {list(WATER_MODELS)}")
+
+
+@dataclass(frozen=True)
+class Case:
+    """What to run. ``None`` keeps the config's value."""
+
+    pressure_pa: float | None = None
+    frequency_hz: float | None = None
+    speed_m_s: float | None = None
+    cycles: float = 6.0
+    coupling: str = "added_mass"
+    water: str = "panel"
+
+
+@dataclass
+class CaseResult:
+    """Statistics (the ``simulate --json`` keys), the time series and the finished twin."""
+
+    stats: dict[str, Any]
+    record: TwinRecord
+    twin: Twin
+
+
+def configure(cfg: TwinConfig, case: Case) -> TwinConfig:
+    """The config with the case's pressure, frequency and towing speed applied (checked)."""
+    pump = cfg.pump
+    if case.pressure_pa is not None:
+        if not (math.isfinite(case.pressure_pa) and case.pressure_pa >= 0):
+            raise InputError(f"--pressure must be >= 0 Pa, got {case.pressure_pa!r}")
+        if case.pressure_pa > pump.rated_pressure_pa:
+            raise InputError(
+                f"--pressure {case.pressure_pa:g} Pa is above the rated "
+                f"{pump.rated_pressure_pa:g} Pa (pump.yaml rated_pressure_pa)"
+            )
+        pump = dataclasses.replace(pump, amplitude_pa=float(case.pressure_pa))
+    if case.frequency_hz is not None:
+        if not (math.isfinite(case.frequency_hz) and case.frequency_hz > 0):
+            raise InputError(f"--frequency must be > 0 Hz, got {case.frequency_hz!r}")
+        pump = dataclasses.replace(pump, frequency_hz=float(case.frequency_hz))
+    hydro = cfg.hydro
+    if case.speed_m_s is not None:
+        if not (math.isfinite(case.speed_m_s) and case.speed_m_s >= 0):
+            raise InputError(f"--speed must be >= 0 m/s, got {case.speed_m_s!r}")
+        hydro = dataclasses.replace(hydro, free_stream_speed_m_s=float(case.speed_m_s))
+    return dataclasses.replace(cfg, pump=pump, hydro=hydro)
+
+
+def transient_cycles(cfg: TwinConfig) -> int:
+    """Start-up cycles dropped from the statistics: the ramp plus one cycle for the wake."""
+    return int(math.ceil(cfg.pump.ramp_cycles)) + 1
+
+
+def run_case(
+    cfg: TwinConfig, case: Case, progress: Callable[[int], None] | None = None
+) -> CaseResult:
+    """Run one case and return its statistics and time series."""
+    cfg = configure(cfg, case)
+    drop = transient_cycles(cfg)
+    if case.cycles < drop + 1:
+        raise InputError(
+            f"--cycles must be at least {drop + 1}: {drop} start-up cycle(s) are dropped "
+            "from the statistics and at least one whole cycle is averaged"
+        )
+    twin = Twin(cfg, make_water(cfg, case.water), coupling=case.coupling)
+    duration = case.cycles / cfg.pump.frequency_hz
+    t0 = time.perf_counter()
+    rec = twin.run(duration, progress=progress)
+    wall = time.perf_counter() - t0
+    stats: dict[str, Any] = summarize(rec, cfg.pump.frequency_hz, drop)
+    stats.update(
+        steps=len(rec.t),
+        wall_time_s=wall,
+        real_time_factor=(rec.t[-1] / wall) if wall > 0 else math.inf,
+    )
+    return CaseResult(stats, rec, twin)

@@ -1,0 +1,316 @@
+"""The coupled twin in one process: pump -> chain <-> water, stepped in fixed sim time.
+
+Time: sim time is integer nanoseconds, t_k = k * dt_ns (dt_ns = round(dt_s * 1e9)), the
+same integer the ROS ``/clock`` carries, so the offline twin and the ROS nodes call the core
+with bit-identical arguments.
+
+Step k -> k+1 (the contract the ROS nodes implement too):
+
+1. p_{k+1} = pump pressure at t_{k+1} (``Pump.advance_to``);
+2. loads_k = water.step(kin_k), kin_k = chain.kinematics(state_k) (panel solve at t_k);
+3. state_{k+1} = :func:`structure_step` (chain, state_k, p_{k+1}, loads_k).
+
+Coupling scheme (``coupling``):
+
+* ``"added_mass"`` (default): the hydro generalized force is split as
+  Q_h = -M_a qdd + Q_rest. M_a (the panel method's added-mass matrix in joint coordinates)
+  goes to the left-hand side of the structure, (M + M_a) qdd_{k+1} + ... = tau_p + Q_rest,
+  and only Q_rest = Q_h,k + M_a,k qdd_k is lagged one step. This removes the added-mass
+  instability of explicit partitioned coupling (Causin, Gerbeau & Nobile, CMAME 194
+  (2005) 4506: lagged coupling is unconditionally unstable once the added-mass ratio
+  exceeds a threshold of order 1, whatever dt).
+* ``"lagged"``: the naive explicit scheme, Q_h,k applied to step k -> k+1 with no added
+  mass. Kept to show that it fails at the real density ratio.
+* ``"strong"``: sub-iterated to convergence (fixed point with Aitken relaxation, Kuettler &
+  Wall, Comput. Mech. 43 (2008) 61): the reference the added-mass scheme is checked
+  against. Each sub-iteration re-solves the water at t_{k+1} from a copy of its state.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from fishtail_twin.config import TwinConfig
+from fishtail_twin.core.chain import Chain, ChainState
+from fishtail_twin.core.hydro.loads import HydroLoads, HydroModel
+from fishtail_twin.core.pump import Pump, PumpState
+from fishtail_twin.errors import SimulationError
+
+__all__ = [
+    "COUPLINGS",
+    "Twin",
+    "TwinState",
+    "TwinRecord",
+    "structure_step",
+    "sim_time",
+    "summarize",
+]
+
+COUPLINGS = ("added_mass", "lagged", "strong")
+
+
+def sim_time(step: int, dt_ns: int) -> float:
+    """Sim time of step ``step`` in seconds, from integer nanoseconds."""
+    return (step * dt_ns) * 1e-9
+
+
+def structure_step(
+    chain: Chain,
+    state: ChainState,
+    pressure_pa: float,
+    loads: HydroLoads | None,
+    coupling: str = "added_mass",
+    dt: float | None = None,
+) -> ChainState:
+    """Advance the chain one step under pressure and (lagged) hydro loads.
+
+    Args:
+        chain: the structure.
+        state: chain state at t_k.
+        pressure_pa: pump pressure at t_{k+1}, Pa.
+        loads: hydro loads computed at t_k (None: no water).
+        coupling: ``"added_mass"`` or ``"lagged"`` (see the module docstring).
+        dt: step, s (default: the chain's).
+    """
+    if loads is None:
+        return chain.step(state, pressure_pa, dt=dt)
+    if coupling == "lagged":
+        return chain.step(state, pressure_pa, q_ext=loads.joint_torques, dt=dt)
+    q_rest = loads.joint_torques + loads.added_mass @ state.qdd
+    return chain.step(state, pressure_pa, q_ext=q_rest, added_mass=loads.added_mass, dt=dt)
+
+
+@dataclass(frozen=True)
+class TwinState:
+    """Plain, restorable state of the coupled twin (``copy``/``pickle`` friendly).
+
+    Attributes:
+        step: step index k; sim time is k * dt_ns.
+        pump: pump state.
+        chain: chain state.
+        loads: last hydro loads (at t_k), or None before the first solve.
+        water: the water model itself (its wake), deep-copied on save.
+    """
+
+    step: int
+    pump: PumpState
+    chain: ChainState
+    loads: HydroLoads | None
+    water: HydroModel | None
+
+
+@dataclass
+class TwinRecord:
+    """Time series of a run, one row per step (all SI)."""
+
+    t: list[float] = field(default_factory=list)
+    pressure_pa: list[float] = field(default_factory=list)
+    q: list[np.ndarray] = field(default_factory=list)
+    tip_y_m: list[float] = field(default_factory=list)
+    thrust_n: list[float] = field(default_factory=list)
+    side_force_n: list[float] = field(default_factory=list)
+    yaw_moment_nm: list[float] = field(default_factory=list)
+    power_w: list[float] = field(default_factory=list)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """Columns as NumPy arrays (``q`` as (steps, N))."""
+        return {k: np.asarray(v, dtype=float) for k, v in dataclasses.asdict(self).items()}
+
+
+class Twin:
+    """The coupled twin, offline.
+
+    Args:
+        cfg: full configuration.
+        water: hydro model (e.g. the panel method ``FishHydro``); None runs the pump and
+            chain alone.
+        coupling: one of :data:`COUPLINGS`.
+        strong_tol: relative tolerance on qdd of the ``"strong"`` sub-iterations.
+        max_subiterations: cap on the ``"strong"`` sub-iterations per step.
+    """
+
+    def __init__(
+        self,
+        cfg: TwinConfig,
+        water: HydroModel | None = None,
+        coupling: str = "added_mass",
+        strong_tol: float = 1e-8,
+        max_subiterations: int = 50,
+    ):
+        if coupling not in COUPLINGS:
+            raise ValueError(f"coupling must be one of {COUPLINGS}, got {coupling!r}")
+        self.cfg = cfg
+        self.chain = Chain(cfg.robot, cfg.chain)
+        self.coupling = coupling
+        self.dt_ns = int(round(cfg.chain.dt_s * 1e9))
+        self.strong_tol = strong_tol
+        self.max_subiterations = max_subiterations
+        self._pump = Pump(cfg.pump)
+        self.state = TwinState(0, self._pump.state, self.chain.initial_state(0.0), None, water)
+
+    # ------------------------------------------------------------------ state
+    @property
+    def t(self) -> float:
+        """Current sim time, s."""
+        return sim_time(self.state.step, self.dt_ns)
+
+    @property
+    def dt(self) -> float:
+        """Step, s (exactly dt_ns * 1e-9)."""
+        return self.dt_ns * 1e-9
+
+    def save(self) -> TwinState:
+        """A deep copy of the state, to resume from with :meth:`restore`."""
+        return copy.deepcopy(self.state)
+
+    def restore(self, state: TwinState) -> None:
+        """Resume from a state returned by :meth:`save`."""
+        self.state = copy.deepcopy(state)
+
+    # ------------------------------------------------------------------ stepping
+    def step(self) -> TwinState:
+        """Advance one step (see the module docstring); returns the new state."""
+        s = self.state
+        k1 = s.step + 1
+        t1 = sim_time(k1, self.dt_ns)
+        pump = Pump(self._pump.cfg, s.pump)
+        p1 = pump.advance_to(t1)
+        water = s.water
+        loads = s.loads
+        if water is not None and loads is None:
+            loads = water.step(self.chain.kinematics(s.chain))
+            _check_loads(loads, self.t)
+        if self.coupling == "strong" and water is not None:
+            chain1, water, loads1 = self._strong_step(s.chain, p1, water, loads)
+        else:
+            chain1 = structure_step(self.chain, s.chain, p1, loads, self.coupling, dt=self.dt)
+            _check_chain(chain1, t1)
+            loads1 = None
+            if water is not None:
+                loads1 = water.step(self.chain.kinematics(chain1))
+                _check_loads(loads1, t1)
+        self.state = TwinState(k1, pump.state, chain1, loads1, water)
+        return self.state
+
+    def _strong_step(self, chain0: ChainState, p1: float, water: HydroModel, loads0: HydroLoads):
+        """Implicit (strongly coupled) step: the loads at t_{k+1} drive the step to t_{k+1}.
+
+        Fixed point on Q_rest = Q_h + M_a qdd (the hydro force less its added-mass part),
+        with M_a on the structure side as preconditioner and Aitken's dynamic relaxation.
+        The converged state satisfies the monolithic equations at t_{k+1}, whatever M_a is.
+        """
+        m_a = loads0.added_mass
+        guess = loads0.joint_torques + m_a @ chain0.qdd
+        omega, r_prev = 1.0, None
+        for _ in range(self.max_subiterations):
+            chain1 = self.chain.step(chain0, p1, q_ext=guess, added_mass=m_a, dt=self.dt)
+            _check_chain(chain1, chain1.t)
+            trial = copy.deepcopy(water)
+            loads1 = trial.step(self.chain.kinematics(chain1))
+            _check_loads(loads1, chain1.t)
+            r = loads1.joint_torques + m_a @ chain1.qdd - guess
+            scale = max(float(np.max(np.abs(loads1.joint_torques))), 1e-12)
+            if float(np.max(np.abs(r))) <= self.strong_tol * scale:
+                return chain1, trial, loads1
+            if r_prev is not None:
+                dr = r - r_prev
+                denom = float(dr @ dr)
+                if denom > 0:
+                    omega = -omega * float(r_prev @ dr) / denom
+            guess = guess + omega * r
+            r_prev = r
+        raise SimulationError(
+            f"strong coupling did not converge in {self.max_subiterations} sub-iterations "
+            f"at t = {chain0.t + self.dt:.6f} s"
+        )
+
+    def run(
+        self,
+        duration_s: float,
+        progress: Callable[[int], None] | None = None,
+        record: TwinRecord | None = None,
+    ) -> TwinRecord:
+        """Step for ``duration_s`` of sim time and return (or extend) the time series."""
+        rec = record if record is not None else TwinRecord()
+        n = int(round(duration_s / self.dt))
+        for _ in range(n):
+            s = self.step()
+            kin = self.chain.kinematics(s.chain)
+            rec.t.append(self.t)
+            rec.pressure_pa.append(s.pump.pressure_pa)
+            rec.q.append(s.chain.q.copy())
+            rec.tip_y_m.append(float(kin.tip_xy[1]))
+            loads = s.loads
+            rec.thrust_n.append(float(loads.force[0]) if loads else 0.0)
+            rec.side_force_n.append(float(loads.force[1]) if loads else 0.0)
+            rec.yaw_moment_nm.append(float(loads.moment[2]) if loads else 0.0)
+            rec.power_w.append(float(loads.power) if loads else 0.0)
+            if progress is not None:
+                progress(1)
+        return rec
+
+
+def _check_chain(state: ChainState, t: float) -> None:
+    for name in ("q", "qd", "qdd"):
+        v = getattr(state, name)
+        if not np.all(np.isfinite(v)):
+            raise SimulationError(f"chain {name} became non-finite at t = {t:.6f} s: {v}")
+        if name == "q" and float(np.max(np.abs(v))) > math.pi:
+            raise SimulationError(
+                f"chain diverged at t = {t:.6f} s: joint angle {float(np.max(np.abs(v))):.3g} rad"
+            )
+
+
+def _check_loads(loads: HydroLoads, t: float) -> None:
+    for name in ("joint_torques", "added_mass", "force", "moment"):
+        v = np.asarray(getattr(loads, name))
+        if not np.all(np.isfinite(v)):
+            raise SimulationError(f"hydro {name} became non-finite at t = {t:.6f} s")
+
+
+def summarize(rec: TwinRecord, frequency_hz: float, transient_cycles: int) -> dict[str, float]:
+    """Cycle statistics over whole cycles after ``transient_cycles`` start-up cycles.
+
+    Means are over an integer number of pump cycles; amplitudes are half the peak-to-peak
+    range over the same window.
+    """
+    a = rec.arrays()
+    t = a["t"]
+    period = 1.0 / frequency_hz
+    n_cycles = int(math.floor(t[-1] / period + 1e-9)) - transient_cycles if len(t) else 0
+    if n_cycles < 1:
+        raise SimulationError(
+            f"run too short for statistics: {t[-1] if len(t) else 0:.3g} s is not more than "
+            f"{transient_cycles} transient cycle(s) + 1 cycle at {frequency_hz:g} Hz"
+        )
+    t0 = transient_cycles * period
+    t1 = t0 + n_cycles * period
+    w = (t > t0 + 1e-12) & (t <= t1 + 1e-12)
+
+    def amp(x: np.ndarray) -> float:
+        return 0.5 * float(np.max(x[w]) - np.min(x[w]))
+
+    return {
+        "mean_thrust_N": float(np.mean(a["thrust_n"][w])),
+        "thrust_amplitude_N": amp(a["thrust_n"]),
+        "mean_side_force_N": float(np.mean(a["side_force_n"][w])),
+        "side_force_amplitude_N": amp(a["side_force_n"]),
+        "tip_amplitude_m": amp(a["tip_y_m"]),
+        "mean_power_W": float(np.mean(a["power_w"][w])),
+        "cycles_averaged": float(n_cycles),
+        "cycles_dropped": float(transient_cycles),
+    }
+
+
+def timed_run(twin: Twin, duration_s: float, **kw) -> tuple[TwinRecord, float]:
+    """Run and return (record, wall seconds)."""
+    t0 = time.perf_counter()
+    rec = twin.run(duration_s, **kw)
+    return rec, time.perf_counter() - t0

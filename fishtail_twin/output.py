@@ -1,0 +1,49 @@
+"""Writing run results: CSV time series and wake snapshots for plots."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["write_csv", "wake_snapshot"]
+
+_UNITS = {
+    "t": "t_s",
+    "pressure_pa": "pressure_Pa",
+    "tip_y_m": "tip_y_m",
+    "thrust_n": "thrust_N",
+    "side_force_n": "side_force_N",
+    "yaw_moment_nm": "yaw_moment_Nm",
+    "power_w": "power_W",
+}
+
+
+def write_csv(arrays: dict[str, np.ndarray], path: str | Path) -> Path:
+    """Write a :class:`~fishtail_twin.core.twin.TwinRecord`'s arrays as a CSV with units."""
+    path = Path(path)
+    q = np.atleast_2d(arrays["q"])
+    cols = [(_UNITS[k], arrays[k]) for k in _UNITS]
+    cols[2:2] = [(f"q{i + 1}_rad", q[:, i]) for i in range(q.shape[1])]
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow([name for name, _ in cols])
+        for row in zip(*(c for _, c in cols), strict=True):
+            w.writerow([f"{v:.9g}" for v in row])
+    return path
+
+
+def wake_snapshot(water: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray | None] | None:
+    """(body panel corners (P,4,3), wake panel corners (W,4,3), wake strengths) or None."""
+    if water is None or not hasattr(water, "panel_vertices"):
+        return None
+    body = np.asarray(water.panel_vertices())
+    wake = (
+        np.asarray(water.wake_vertices())
+        if hasattr(water, "wake_vertices")
+        else np.empty((0, 4, 3))
+    )
+    mu = np.asarray(water.wake_strengths()) if hasattr(water, "wake_strengths") else None
+    return body, wake, mu

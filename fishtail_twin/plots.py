@@ -1,0 +1,169 @@
+"""Matplotlib figures of the twin (PNG). Lines are labelled where they end, not in a legend.
+
+Only called from the CLI; importing this module selects the non-interactive Agg backend.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+__all__ = [
+    "plot_forces_vs_time",
+    "plot_mean_thrust_vs_pressure",
+    "plot_wake",
+    "plot_frequency_sweep",
+    "plot_tail_motion",
+]
+
+
+def _label_end(ax, x, y, text, color):
+    ax.annotate(
+        text,
+        (x[-1], y[-1]),
+        xytext=(4, 0),
+        textcoords="offset points",
+        color=color,
+        va="center",
+        fontsize=8,
+    )
+
+
+def _save(fig, path: str | Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def plot_forces_vs_time(
+    runs: Sequence[tuple[float, dict[str, np.ndarray]]], path: str | Path, title: str = ""
+) -> Path:
+    """Fig. 8: thrust and side force against time, one line per pump pressure.
+
+    Args:
+        runs: (pressure_Pa, record arrays with 't', 'thrust_n', 'side_force_n') pairs.
+    """
+    fig, (ax_t, ax_s) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    cmap = plt.get_cmap("viridis")
+    for i, (p, a) in enumerate(sorted(runs, key=lambda r: r[0])):
+        c = cmap(0.15 + 0.7 * i / max(len(runs) - 1, 1))
+        ax_t.plot(a["t"], a["thrust_n"] * 1e3, color=c, lw=1.2)
+        ax_s.plot(a["t"], a["side_force_n"] * 1e3, color=c, lw=1.2)
+        _label_end(ax_t, a["t"], a["thrust_n"] * 1e3, f"{p / 1e3:.0f} kPa", c)
+        _label_end(ax_s, a["t"], a["side_force_n"] * 1e3, f"{p / 1e3:.0f} kPa", c)
+    ax_t.set_ylabel("thrust $F_x$ [mN]")
+    ax_s.set_ylabel("side force $F_y$ [mN]")
+    ax_s.set_xlabel("time [s]")
+    for ax in (ax_t, ax_s):
+        ax.axhline(0, color="0.6", lw=0.6)
+        ax.grid(alpha=0.3)
+    ax_t.set_title(title or "Fig. 8 - hydrodynamic forces on the fish vs time")
+    return _save(fig, path)
+
+
+def plot_mean_thrust_vs_pressure(
+    pressures_pa: Sequence[float],
+    mean_thrust_n: Sequence[float],
+    fit_a: float,
+    r2: float,
+    path: str | Path,
+) -> Path:
+    """Fig. 9: mean thrust against pump pressure with the parabolic fit T = a p^2."""
+    p = np.asarray(pressures_pa, float)
+    t = np.asarray(mean_thrust_n, float)
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    ax.plot(p / 1e3, t * 1e3, "o", color="C0", label="twin")
+    pp = np.linspace(0, max(p.max(), 1.0), 100)
+    ax.plot(pp / 1e3, fit_a * pp**2 * 1e3, "-", color="C1")
+    ax.annotate(
+        f"fit $T = a p^2$\n$a$ = {fit_a:.3g} N/Pa$^2$, $R^2$ = {r2:.4f}",
+        (pp[70] / 1e3, fit_a * pp[70] ** 2 * 1e3),
+        xytext=(-150, 20),
+        textcoords="offset points",
+        color="C1",
+        fontsize=9,
+    )
+    ax.set_xlabel("pump pressure amplitude [kPa]")
+    ax.set_ylabel("mean thrust [mN]")
+    ax.set_title("Fig. 9 - mean thrust vs pressure")
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def plot_wake(
+    cases: Sequence[tuple[str, np.ndarray, np.ndarray, np.ndarray | None]], path: str | Path
+) -> Path:
+    """Fig. 10: the body and its wake from above (x-y) and from the side (x-z).
+
+    Args:
+        cases: (label, body panel corners (P, 4, 3), wake panel corners (W, 4, 3),
+            wake strengths (W,) or None) per column.
+    """
+    fig, axes = plt.subplots(2, len(cases), figsize=(5.5 * len(cases), 6), squeeze=False)
+    for col, (label, body, wake, mu) in enumerate(cases):
+        for row, (i, j, name) in enumerate(((0, 1, "y"), (0, 2, "z"))):
+            ax = axes[row][col]
+            for quad in body:
+                ax.fill(quad[:, i], quad[:, j], facecolor="0.85", edgecolor="0.5", lw=0.2)
+            if len(wake):
+                centers = wake.mean(axis=1)
+                c = mu if mu is not None else np.zeros(len(wake))
+                lim = float(np.max(np.abs(c))) or 1.0
+                ax.scatter(
+                    centers[:, i], centers[:, j], c=c, cmap="coolwarm", vmin=-lim, vmax=lim, s=4
+                )
+            ax.set_aspect("equal")
+            ax.set_xlabel("x [m] (nose at +x)")
+            ax.set_ylabel(f"{name} [m]")
+            ax.set_title(f"{label} - {'top' if name == 'y' else 'side'} view", fontsize=9)
+            ax.grid(alpha=0.2)
+    fig.suptitle("Fig. 10 - wake (colour: wake doublet strength)")
+    return _save(fig, path)
+
+
+def plot_frequency_sweep(
+    freqs_hz: Sequence[float],
+    mean_thrust_n: Sequence[float],
+    tip_amplitude_m: Sequence[float],
+    path: str | Path,
+    pressure_pa: float | None = None,
+) -> Path:
+    """Mean thrust and tip amplitude against pump frequency."""
+    f = np.asarray(freqs_hz, float)
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    ax.plot(f, np.asarray(mean_thrust_n) * 1e3, "o-", color="C0")
+    ax.set_xlabel("pump frequency [Hz]")
+    ax.set_ylabel("mean thrust [mN]", color="C0")
+    ax2 = ax.twinx()
+    ax2.plot(f, np.asarray(tip_amplitude_m) * 1e3, "s--", color="C3")
+    ax2.set_ylabel("tip amplitude [mm]", color="C3")
+    extra = f" at {pressure_pa / 1e3:.0f} kPa" if pressure_pa is not None else ""
+    ax.set_title(f"frequency sweep{extra}")
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def plot_tail_motion(a: dict[str, np.ndarray], path: str | Path) -> Path:
+    """Pressure, joint angles and tip excursion of one run against time."""
+    fig, axes = plt.subplots(3, 1, figsize=(8, 6.5), sharex=True)
+    axes[0].plot(a["t"], a["pressure_pa"] / 1e3, color="C0")
+    axes[0].set_ylabel("pressure [kPa]")
+    q = np.atleast_2d(a["q"])
+    for i in range(q.shape[1]):
+        axes[1].plot(a["t"], np.degrees(q[:, i]), lw=1)
+        _label_end(axes[1], a["t"], np.degrees(q[:, i]), f"joint {i + 1}", f"C{i}")
+    axes[1].set_ylabel("joint angle [deg]")
+    axes[2].plot(a["t"], a["tip_y_m"] * 1e3, color="C3")
+    axes[2].set_ylabel("tip y [mm]")
+    axes[2].set_xlabel("time [s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    return _save(fig, path)
