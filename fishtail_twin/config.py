@@ -223,10 +223,16 @@ class ChainConfig:
         )
 
 
+HYDRO_MODELS = ("panel", "standin")
+
+
 @dataclass(frozen=True)
 class HydroConfig:
     """Panel method (``hydro.yaml``); see :mod:`fishtail_twin.core.hydro`."""
 
+    model: str = _f(
+        "", None, "panel: 3D panel method; standin: strip-theory stand-in", HYDRO_MODELS
+    )
     free_stream_speed_m_s: float = _f("m/s", ">=0", "towing speed U; 0 = tethered, still water")
     body_panels_axial: int = _f("1", ">=1", "fore-body panels along x")
     body_panels_around: int = _f("1", ">=1", "panels around each cross-section (body, tail)")
@@ -272,6 +278,9 @@ class TopicsConfig:
     hydro_link_wrench: TopicSpec = _f("", None, "name is a prefix; link i is '<name>/link_i'")
     hydro_markers: TopicSpec = _f("")
     markers_rate_hz: float = _f("Hz", ">0", "publication rate of the panel/wake markers")
+    joint_accelerations: TopicSpec = _f("", None, "lockstep extra: qdd (stamped array)")
+    hydro_added_mass: TopicSpec = _f("", None, "lockstep extra: M_a (stamped array)")
+    run_until: TopicSpec = _f("", None, "lockstep control: advance sim time to this (s)")
 
 
 RECORDER_COMPRESSIONS = ("zstd", "lz4", "none")
