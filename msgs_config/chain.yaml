@@ -1,12 +1,18 @@
-# 4-bar torsional-spring chain. Provisional values: see fishtail_twin/core/chain.py
-# (derivation of the defaults) until calibrated.
+# 4-bar torsional-spring chain (fishtail_twin/core/chain.py). SI units.
+# Defaults derived in docs/chain_defaults.md (fishtail_twin/core/chain_defaults.py):
+#   stiffness: beam theory k_i = E h t_i^3 / (12 L_i), t_i = mid-bar thickness of the taper;
+#   damping: structural only, stiffness-proportional, 5 % of critical in the first mode in air;
+#   torque: chamber end-wall force x lever arm, c_i = e h t_i^2 / 8 with effectiveness
+#   e = 0.0198, sized for a +-2.5 cm fin-tip swing at 300 kPa, 1 Hz in water under the
+#   PROVISIONAL strip-theory water model (until the panel method replaces it).
+# `fishtail-twin calibrate` replaces stiffness and torque from FE tables.
 /fishtail/dynamics:
   ros__parameters:
     n_joints: 4
-    stiffness_nm_per_rad: [1.288, 0.758, 0.397, 0.174]
-    damping_nms_per_rad: [0.01, 0.006, 0.003, 0.0015]
+    stiffness_nm_per_rad: [1.288, 0.7576, 0.3974, 0.1744]
+    damping_nms_per_rad: [0.004433, 0.002607, 0.001367, 0.0006002]
     torque_poly_order: 1
-    torque_poly_coeffs: [2.0e-7, 1.2e-7, 0.6e-7, 0.3e-7]
+    torque_poly_coeffs: [6.615e-08, 4.644e-08, 3.020e-08, 1.744e-08]
     dt_s: 0.02
     integrator: generalized_alpha
     rho_infinity: 0.8

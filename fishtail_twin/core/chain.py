@@ -1,0 +1,521 @@
+"""Planar chain of N rigid bars on torsional springs: the structural model of the tail.
+
+Model (Nguyen et al., the 4-bar / 4-spring reduction of the FE tail; REFERENCE.md §1):
+
+* N rigid bars on revolute joints about +z; joint i carries a torsional spring k_i and a
+  damper d_i acting on the relative angle q_i. The rigid caudal fin plate rides on bar N.
+* Frames, signs and the link layout are those of :mod:`fishtail_twin.core.kinematics`:
+  body frame +x to the nose, +y left, +z up; phi_i = q_1 + ... + q_i; bar i spans
+  x_local in [-L_i, 0]; the fin spans [-L_N - c, -L_N]; positive q swings the tail to -y.
+* Mass properties (:func:`link_inertia`): each bar is a rectangular solid of length L_i,
+  height h (``tail_height_m``) and thickness t_i, where t_i is the linearly tapering tail
+  thickness (root -> tip) evaluated at the bar's mid-length, with the silicone density.
+  Its centre of mass is at x_local = -L_i / 2 and its inertia about +z through the centre
+  is m (L_i^2 + t_i^2) / 12. The fin is a rectangular plate chord c x span s x thickness
+  t_f of the same silicone density (robot.yaml has no separate fin density), centre at
+  x_local = -L_N - c / 2, inertia m (c^2 + t_f^2) / 12; it is lumped into link N.
+  The chain lies in the horizontal plane of a neutrally buoyant fish: no gravity.
+
+Equations of motion (Lagrange, in joint coordinates; SI units, N*m)::
+
+    (M(q) + M_a) qdd + h(q, qd) + K q + D qd = tau_p(p) + Q_ext
+
+With absolute angles phi = T q (T lower-triangular ones) and the centre of link i at
+r_ci = sum_j b_ij u(phi_j), u(phi) = (cos phi, sin phi), b_ij = -L_j (j < i), -d_i
+(j = i), 0 (j > i), the kinetic energy gives, with C = B^T diag(m) B (Greenwood,
+*Principles of Dynamics*, 2nd ed., 1988, §6.4, Lagrange's equations for a planar chain)::
+
+    M_phi[j, k] = C[j, k] cos(phi_j - phi_k) + delta_jk I_j
+    h_phi[j]    = sum_k C[j, k] sin(phi_j - phi_k) phidot_k^2
+    M = T^T M_phi T,   h = T^T h_phi
+
+K = diag(k), D = diag(d). The pressure torque is odd in p,
+tau_i(p) = sign(p) sum_k c_ik |p|^(k+1) (``ChainConfig.torque_coeffs``). Q_ext are
+generalized forces from outside (hydro), from :meth:`Chain.generalized_forces` by virtual
+work. M_a is an optional added-mass matrix (joint coordinates, kg*m^2) held constant over
+a step.
+
+Time integration, fixed step h (``ChainConfig.integrator``):
+
+* ``generalized_alpha``: Chung & Hulbert, J. Appl. Mech. 60 (1993) 371, eqs. (25)-(26)
+  for the parameters from the spectral radius at infinity rho_inf,
+  alpha_m = (2 rho_inf - 1)/(rho_inf + 1), alpha_f = rho_inf/(rho_inf + 1),
+  gamma = 1/2 - alpha_m + alpha_f, beta = (gamma + 1/2)^2 / 4, in the form of Arnold &
+  Brüls, Multibody Syst. Dyn. 18 (2007) 185, eqs. (9)-(11), which enforces the nonlinear
+  EOM at t_{n+1} and carries the acceleration-like variable a (``ChainState.acc_aux``):
+  (1 - alpha_m) a_{n+1} + alpha_m a_n = (1 - alpha_f) qdd_{n+1} + alpha_f qdd_n,
+  q_{n+1} = q_n + h qd_n + h^2 (1/2 - beta) a_n + h^2 beta a_{n+1},
+  qd_{n+1} = qd_n + h (1 - gamma) a_n + h gamma a_{n+1}.
+  Second order, unconditionally stable for linear systems, numerical damping of the
+  high-frequency modes set by rho_inf (1 = none).
+* ``midpoint``: the implicit midpoint rule (Hairer, Lubich & Wanner, *Geometric Numerical
+  Integration*, 2nd ed., 2006, §II.1.1, eq. (1.7)) on y = (q, qd), with the load at the
+  midpoint taken as the mean of the loads at t_n and t_{n+1}. Second order, A-stable, no
+  numerical damping.
+
+Both solve their implicit equation by Newton's method with a finite-difference Jacobian
+(n is small), to a joint-angle increment below ``_NEWTON_TOL_RAD``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from fishtail_twin.config import ChainConfig, RobotConfig
+from fishtail_twin.core.kinematics import LinkKinematics
+from fishtail_twin.errors import ConfigError, InputError, SimulationError
+
+__all__ = ["ChainState", "Chain", "LinkInertia", "link_inertia", "bar_mid_thickness"]
+
+_NEWTON_TOL_RAD = 1e-12
+_NEWTON_MAX_ITER = 30
+_STATICS_TOL_RAD = 1e-12
+
+
+def bar_mid_thickness(robot: RobotConfig) -> np.ndarray:
+    """Tail thickness t_i (y) at the mid-length of each bar, linear taper root -> tip, m."""
+    lengths = np.asarray(robot.link_length_m, dtype=float)
+    s_mid = np.cumsum(lengths) - 0.5 * lengths
+    frac = s_mid / lengths.sum()
+    return (
+        robot.tail_thickness_root_m
+        + (robot.tail_thickness_tip_m - robot.tail_thickness_root_m) * frac
+    )
+
+
+@dataclass(frozen=True)
+class LinkInertia:
+    """Rigid-body properties of each link in its own frame.
+
+    Attributes:
+        mass: link mass (bar, plus the fin on the last link), (N,), kg.
+        com_x: x_local of the centre of mass (negative: the tail points to -x), (N,), m.
+        inertia_com: moment of inertia about +z through the centre of mass, (N,), kg*m^2.
+    """
+
+    mass: np.ndarray
+    com_x: np.ndarray
+    inertia_com: np.ndarray
+
+    @property
+    def inertia_joint(self) -> np.ndarray:
+        """Moment of inertia about the link's own joint (parallel axes), (N,), kg*m^2."""
+        return self.inertia_com + self.mass * self.com_x**2
+
+
+def link_inertia(robot: RobotConfig) -> LinkInertia:
+    """Mass properties of the bars (rectangular solids) with the fin lumped on the last.
+
+    See the module docstring for the geometry assumed.
+    """
+    rho = robot.silicone_density_kg_m3
+    lengths = np.asarray(robot.link_length_m, dtype=float)
+    t = bar_mid_thickness(robot)
+    m = rho * robot.tail_height_m * t * lengths
+    x = -0.5 * lengths
+    i_c = m * (lengths**2 + t**2) / 12.0
+    c, tf = robot.fin_chord_m, robot.fin_thickness_m
+    m_f = rho * c * robot.fin_span_m * tf
+    x_f = -lengths[-1] - 0.5 * c
+    i_f = m_f * (c**2 + tf**2) / 12.0
+    m_n = m[-1] + m_f
+    x_n = (m[-1] * x[-1] + m_f * x_f) / m_n
+    i_n = i_c[-1] + m[-1] * (x[-1] - x_n) ** 2 + i_f + m_f * (x_f - x_n) ** 2
+    m, x, i_c = m.copy(), x.copy(), i_c.copy()
+    m[-1], x[-1], i_c[-1] = m_n, x_n, i_n
+    return LinkInertia(mass=m, com_x=x, inertia_com=i_c)
+
+
+@dataclass(frozen=True)
+class ChainState:
+    """State of the chain at time t (joint coordinates, rad, rad/s, rad/s^2).
+
+    Attributes:
+        t: time, s.
+        q, qd, qdd: joint angles, rates and accelerations, (N,).
+        acc_aux: the generalized-alpha acceleration-like variable a, (N,) (equal to qdd
+            for the midpoint rule and at a consistent start).
+        force: generalized load tau_p + Q_ext applied at t, (N,), N*m (the midpoint rule
+            averages it with the next step's).
+    """
+
+    t: float
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    acc_aux: np.ndarray
+    force: np.ndarray
+
+
+def _unit(phi: np.ndarray) -> np.ndarray:
+    return np.stack([np.cos(phi), np.sin(phi)], axis=-1)
+
+
+def _unit_deriv(phi: np.ndarray) -> np.ndarray:
+    return np.stack([-np.sin(phi), np.cos(phi)], axis=-1)
+
+
+def _finite(name: str, value, shape: tuple[int, ...], error=InputError) -> np.ndarray:
+    """``value`` as a float array of ``shape``, or ``error`` naming ``name``."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise error(f"{name}: expected numbers of shape {shape}, got {value!r}") from None
+    if arr.shape != shape:
+        raise error(f"{name}: expected shape {shape}, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise error(f"{name}: expected finite values, got {arr.tolist()}")
+    return arr
+
+
+class Chain:
+    """The bar-spring chain: mass matrix, loads, time step, kinematics, statics.
+
+    Args:
+        robot: geometry and materials.
+        chain: springs, dampers, pressure-torque polynomial, time step and integrator.
+
+    Raises:
+        ConfigError: if the chain and the robot disagree on the number of joints.
+    """
+
+    def __init__(self, robot: RobotConfig, chain: ChainConfig):
+        if chain.n_joints != robot.n_links:
+            raise ConfigError(
+                f"expected n_joints = robot n_links = {robot.n_links}, got {chain.n_joints}",
+                key="n_joints",
+            )
+        self.robot = robot
+        self.config = chain
+        self.n: int = chain.n_joints
+        self.dt: float = chain.dt_s
+        self.lengths = np.asarray(robot.link_length_m, dtype=float)
+        self.inertia = link_inertia(robot)
+        self.stiffness = np.diag(np.asarray(chain.stiffness_nm_per_rad, dtype=float))
+        self.damping = np.diag(np.asarray(chain.damping_nms_per_rad, dtype=float))
+        self.torque_coeffs = np.asarray(chain.torque_coeffs, dtype=float)
+        n = self.n
+        b = np.tril(np.tile(-self.lengths, (n, 1)), -1)
+        b[np.arange(n), np.arange(n)] = self.inertia.com_x
+        self._c = b.T @ (self.inertia.mass[:, None] * b)
+        self._t = np.tril(np.ones((n, n)))
+        rho = chain.rho_infinity
+        self._alpha_m = (2.0 * rho - 1.0) / (rho + 1.0)
+        self._alpha_f = rho / (rho + 1.0)
+        self._gamma = 0.5 - self._alpha_m + self._alpha_f
+        self._beta = 0.25 * (self._gamma + 0.5) ** 2
+
+    # ------------------------------------------------------------------ model terms
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """Structural mass matrix M(q) in joint coordinates, (n, n), kg*m^2."""
+        phi = self._t @ np.asarray(q, dtype=float)
+        m_phi = self._c * np.cos(phi[:, None] - phi[None, :]) + np.diag(self.inertia.inertia_com)
+        return self._t.T @ m_phi @ self._t
+
+    def velocity_terms(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """Centripetal/Coriolis generalized forces h(q, qd), (n,), N*m."""
+        phi = self._t @ np.asarray(q, dtype=float)
+        w = self._t @ np.asarray(qd, dtype=float)
+        h_phi = (self._c * np.sin(phi[:, None] - phi[None, :])) @ (w * w)
+        return self._t.T @ h_phi
+
+    def pressure_torque(self, p: float) -> np.ndarray:
+        """tau_p(p) = sign(p) sum_k c_ik |p|^(k+1), (n,), N*m; p in Pa."""
+        p = float(p)
+        powers = abs(p) ** np.arange(1, self.torque_coeffs.shape[1] + 1)
+        return (
+            math.copysign(1.0, p) * (self.torque_coeffs @ powers) if p != 0.0 else np.zeros(self.n)
+        )
+
+    def _rhs(self, q, qd, force):
+        return force - self.velocity_terms(q, qd) - self.stiffness @ q - self.damping @ qd
+
+    def _acceleration(self, q, qd, force, added_mass) -> np.ndarray:
+        return np.linalg.solve(self.mass_matrix(q) + added_mass, self._rhs(q, qd, force))
+
+    def energy(self, state: ChainState, added_mass: np.ndarray | None = None) -> float:
+        """Kinetic (structure, plus ``added_mass`` if given) plus spring energy, J."""
+        m = self.mass_matrix(state.q)
+        if added_mass is not None:
+            m = m + added_mass
+        return float(0.5 * state.qd @ m @ state.qd + 0.5 * state.q @ self.stiffness @ state.q)
+
+    # ------------------------------------------------------------------ states
+    def state(
+        self,
+        t: float,
+        q,
+        qd,
+        pressure_pa: float = 0.0,
+        q_ext: np.ndarray | None = None,
+        added_mass: np.ndarray | None = None,
+    ) -> ChainState:
+        """A consistent state at (q, qd): qdd from the EOM under the given loads."""
+        n = self.n
+        q = _finite("q", q, (n,))
+        qd = _finite("qd", qd, (n,))
+        force = self._load(pressure_pa, q_ext)
+        m_a = self._added(added_mass)
+        qdd = self._acceleration(q, qd, force, m_a)
+        return ChainState(float(t), q, qd, qdd, qdd.copy(), force)
+
+    def initial_state(self, t: float = 0.0) -> ChainState:
+        """At rest, q = 0, no load."""
+        z = np.zeros(self.n)
+        return ChainState(float(t), z, z.copy(), z.copy(), z.copy(), z.copy())
+
+    def _load(self, pressure_pa, q_ext) -> np.ndarray:
+        try:
+            p = float(pressure_pa)
+        except (TypeError, ValueError):
+            raise InputError(f"pressure_pa: expected a number, got {pressure_pa!r}") from None
+        if not math.isfinite(p):
+            raise InputError(f"pressure_pa: expected a finite pressure, got {p!r}")
+        force = self.pressure_torque(p)
+        if q_ext is not None:
+            force = force + _finite("q_ext", q_ext, (self.n,))
+        return force
+
+    def _added(self, added_mass) -> np.ndarray:
+        if added_mass is None:
+            return np.zeros((self.n, self.n))
+        return _finite("added_mass", added_mass, (self.n, self.n))
+
+    # ------------------------------------------------------------------ time step
+    def step(
+        self,
+        state: ChainState,
+        pressure_pa: float,
+        q_ext: np.ndarray | None = None,
+        added_mass: np.ndarray | None = None,
+        dt: float | None = None,
+    ) -> ChainState:
+        """Advance from state.t to state.t + dt.
+
+        Args:
+            state: state at t_n.
+            pressure_pa: chamber pressure at t_{n+1}, Pa.
+            q_ext: external generalized forces at t_{n+1}, (n,), N*m (e.g. lagged hydro).
+            added_mass: added-mass matrix M_a held over the step, (n, n), kg*m^2.
+            dt: step, s (default the configured ``dt_s``).
+
+        Raises:
+            InputError: for a non-finite or wrongly shaped input.
+            SimulationError: if Newton fails or the new state is not finite.
+        """
+        h = self.dt if dt is None else float(dt)
+        if not (math.isfinite(h) and h > 0.0):
+            raise InputError(f"dt: expected a finite step > 0 s, got {dt!r}")
+        force = self._load(pressure_pa, q_ext)
+        m_a = self._added(added_mass)
+        t1 = state.t + h
+        if self.config.integrator == "midpoint":
+            q1, v1, a1, aux1 = self._midpoint(state, force, m_a, h, t1)
+        else:
+            q1, v1, a1, aux1 = self._generalized_alpha(state, force, m_a, h, t1)
+        for name, v in (("q", q1), ("qd", v1), ("qdd", a1)):
+            if not np.all(np.isfinite(v)):
+                raise SimulationError(f"chain {name} became non-finite at t = {t1:.6f} s")
+        return ChainState(t1, q1, v1, a1, aux1, force)
+
+    def _newton(self, residual, x0: np.ndarray, dq_dx: float, t1: float) -> np.ndarray:
+        """Solve residual(x) = 0; converged when dq_dx * |dx| < tolerance (rad)."""
+        x = x0.copy()
+        n = self.n
+        r = residual(x)
+        jac = None
+        for it in range(_NEWTON_MAX_ITER):
+            if jac is None or it % 4 == 3:
+                jac = np.empty((n, n))
+                for k in range(n):
+                    eps = 1e-7 * (1.0 + abs(x[k]))
+                    xk = x.copy()
+                    xk[k] += eps
+                    jac[:, k] = (residual(xk) - r) / eps
+            try:
+                dx = np.linalg.solve(jac, -r)
+            except np.linalg.LinAlgError:
+                raise SimulationError(f"chain step singular at t = {t1:.6f} s") from None
+            x = x + dx
+            if not np.all(np.isfinite(x)):
+                raise SimulationError(f"chain Newton iterate became non-finite at t = {t1:.6f} s")
+            r = residual(x)
+            if dq_dx * float(np.max(np.abs(dx))) <= _NEWTON_TOL_RAD:
+                return x
+        raise SimulationError(
+            f"chain step did not converge at t = {t1:.6f} s (last increment "
+            f"{float(np.max(np.abs(dx))):.3g}); reduce dt"
+        )
+
+    def _generalized_alpha(self, s: ChainState, force, m_a, h, t1):
+        am, af, beta, gamma = self._alpha_m, self._alpha_f, self._beta, self._gamma
+        q0, v0, a0, aux0 = s.q, s.qd, s.qdd, s.acc_aux
+        q_pred = q0 + h * v0 + h * h * (0.5 - beta) * aux0
+        v_pred = v0 + h * (1.0 - gamma) * aux0
+        aux_const = (af * a0 - am * aux0) / (1.0 - am)
+        aux_gain = (1.0 - af) / (1.0 - am)
+
+        def unpack(x):
+            aux1 = aux_const + aux_gain * x
+            return q_pred + h * h * beta * aux1, v_pred + h * gamma * aux1, aux1
+
+        def residual(x):
+            q1, v1, _ = unpack(x)
+            return (self.mass_matrix(q1) + m_a) @ x - self._rhs(q1, v1, force)
+
+        x = self._newton(residual, a0, h * h * beta * aux_gain, t1)
+        q1, v1, aux1 = unpack(x)
+        return q1, v1, x, aux1
+
+    def _midpoint(self, s: ChainState, force, m_a, h, t1):
+        q0, v0 = s.q, s.qd
+        f_mid = 0.5 * (s.force + force)
+
+        def residual(v1):
+            qm = q0 + 0.25 * h * (v0 + v1)
+            vm = 0.5 * (v0 + v1)
+            return (self.mass_matrix(qm) + m_a) @ (v1 - v0) / h - self._rhs(qm, vm, f_mid)
+
+        v1 = self._newton(residual, v0 + h * s.qdd, 0.5 * h, t1)
+        q1 = q0 + 0.5 * h * (v0 + v1)
+        a1 = self._acceleration(q1, v1, force, m_a)
+        return q1, v1, a1, a1.copy()
+
+    # ------------------------------------------------------------------ kinematics
+    def _points(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Absolute angles (n,) and joint positions (n + 1, 2), the last = end of bar N."""
+        phi = np.cumsum(q)
+        r = np.zeros((self.n + 1, 2))
+        r[1:] = -np.cumsum(self.lengths[:, None] * _unit(phi), axis=0)
+        return phi, r
+
+    def kinematics(self, state: ChainState) -> LinkKinematics:
+        """Poses, velocities and accelerations of every link and of the fin tip.
+
+        Joint i+1 = joint i - L_i u(phi_i); its velocity and acceleration are the time
+        derivatives, -L_i omega_i u'(phi_i) and -L_i (alpha_i u'(phi_i) - omega_i^2 u(phi_i)).
+        """
+        phi, r = self._points(state.q)
+        w = np.cumsum(state.qd)
+        al = np.cumsum(state.qdd)
+        u, du = _unit(phi), _unit_deriv(phi)
+        lv = self.lengths[:, None]
+        vel = np.zeros((self.n + 1, 2))
+        acc = np.zeros((self.n + 1, 2))
+        vel[1:] = -np.cumsum(lv * w[:, None] * du, axis=0)
+        acc[1:] = -np.cumsum(lv * (al[:, None] * du - (w * w)[:, None] * u), axis=0)
+        arm = self.lengths[-1] + self.robot.fin_chord_m
+        tip = r[-2] - arm * u[-1]
+        tip_vel = vel[-2] - arm * w[-1] * du[-1]
+        return LinkKinematics(
+            t=state.t,
+            q=state.q.copy(),
+            qd=state.qd.copy(),
+            qdd=state.qdd.copy(),
+            joint_xy=r[:-1],
+            joint_vel=vel[:-1],
+            joint_acc=acc[:-1],
+            angle=phi,
+            omega=w,
+            alpha=al,
+            tip_xy=tip,
+            tip_vel=tip_vel,
+        )
+
+    def generalized_forces(
+        self,
+        kin: LinkKinematics,
+        link_forces: np.ndarray,
+        link_moments: np.ndarray,
+        joint_torques: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Generalized forces of link loads by virtual work, (n,), N*m.
+
+        A virtual rotation dq_j turns links j..N rigidly about joint j, so
+        Q_j = sum_{i >= j} z . [(r_i - r_j) x F_i + M_i] + tau_j, with F_i the force on
+        link i (taken at its joint r_i) and M_i its moment about r_i.
+
+        Args:
+            kin: the pose (only ``joint_xy`` is used).
+            link_forces: (n, 2) or (n, 3), N, body frame.
+            link_moments: (n,) z-moments or (n, 3), N*m, about each link's joint.
+            joint_torques: optional extra torques acting directly on the joints, (n,), N*m.
+        """
+        n = self.n
+        f = np.asarray(link_forces, dtype=float)
+        mom = np.asarray(link_moments, dtype=float)
+        if f.ndim != 2 or f.shape[0] != n or f.shape[1] not in (2, 3):
+            raise InputError(f"link_forces: expected shape ({n}, 2) or ({n}, 3), got {f.shape}")
+        if mom.shape not in ((n,), (n, 3)):
+            raise InputError(f"link_moments: expected shape ({n},) or ({n}, 3), got {mom.shape}")
+        mz = mom if mom.ndim == 1 else mom[:, 2]
+        fx, fy = f[:, 0], f[:, 1]
+        x, y = kin.joint_xy[:, 0], kin.joint_xy[:, 1]
+
+        def tail_sum(a):
+            return np.cumsum(a[::-1])[::-1]
+
+        q = tail_sum(x * fy - y * fx + mz) - x * tail_sum(fy) + y * tail_sum(fx)
+        if joint_torques is not None:
+            q = q + _finite("joint_torques", joint_torques, (n,))
+        if not np.all(np.isfinite(q)):
+            raise InputError("generalized_forces: non-finite link loads")
+        return q
+
+    # ------------------------------------------------------------------ linear and static
+    def natural_frequencies(self, added_mass: np.ndarray | None = None) -> np.ndarray:
+        """Undamped natural frequencies linearised about q = 0, ascending, Hz."""
+        from scipy.linalg import eigh
+
+        m = self.mass_matrix(np.zeros(self.n)) + self._added(added_mass)
+        lam = eigh(self.stiffness, m, eigvals_only=True)
+        return np.sqrt(np.maximum(lam, 0.0)) / (2.0 * np.pi)
+
+    def tip_generalized_force(self, q: np.ndarray, tip_force: np.ndarray) -> np.ndarray:
+        """Q of a body-frame force applied at the end of bar N, pose q, (n,), N*m."""
+        _, r = self._points(q)
+        d = r[-1] - r[:-1]
+        return d[:, 0] * tip_force[1] - d[:, 1] * tip_force[0]
+
+    def statics(self, pressure_pa: float = 0.0, tip_force=None) -> np.ndarray:
+        """Large-deflection static equilibrium K q = tau_p(p) + Q_tip(q), by Newton.
+
+        Args:
+            pressure_pa: chamber pressure, Pa.
+            tip_force: body-frame force (2,), N, of fixed direction, applied at the end of
+                the last bar (as an FE nodal force at the tail tip). Its moment about each
+                joint uses the deformed positions.
+
+        Returns:
+            the joint angles q, (n,), rad.
+        """
+        tau = self._load(pressure_pa, None)
+        f = np.zeros(2) if tip_force is None else _finite("tip_force", tip_force, (2,))
+        k = self.stiffness
+        idx = np.arange(self.n)
+        jmax = np.maximum(idx[:, None], idx[None, :])
+        q = np.linalg.solve(k, tau + self.tip_generalized_force(np.zeros(self.n), f))
+        res = k @ q - tau - self.tip_generalized_force(q, f)
+        for _ in range(100):
+            _, r = self._points(q)
+            # dQ_j/dq_k = -(r_end - r_max(j,k)) . F (a rotation dq_k moves r_end about r_k)
+            jac = k + (r[-1] - r[jmax]) @ f
+            dq = np.linalg.solve(jac, -res)
+            lam = 1.0
+            norm0 = float(np.linalg.norm(res))
+            while True:
+                trial = q + lam * dq
+                res_t = k @ trial - tau - self.tip_generalized_force(trial, f)
+                if float(np.linalg.norm(res_t)) < norm0 or lam < 1e-4:
+                    break
+                lam *= 0.5
+            q, res = trial, res_t
+            if float(np.max(np.abs(lam * dq))) < _STATICS_TOL_RAD:
+                return q
+        raise SimulationError(
+            f"chain statics did not converge (p = {float(pressure_pa):g} Pa, "
+            f"tip force {f.tolist()} N)"
+        )
