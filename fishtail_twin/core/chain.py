@@ -54,7 +54,12 @@ Time integration, fixed step h (``ChainConfig.integrator``):
   numerical damping.
 
 Both solve their implicit equation by Newton's method with a finite-difference Jacobian
-(n is small), to a joint-angle increment below ``_NEWTON_TOL_RAD``.
+(n is small) and a backtracking line search, to a joint-angle increment below
+``_NEWTON_TOL_RAD``. Measured (tests/core/test_chain.py): order 2.0 for both as dt is
+halved; driven from rest at 300 kPa, 1 Hz, the tip amplitude at dt = 20 ms is within 0.1 %
+of dt = 1 ms. Limitation: a start that puts a large amplitude into the highest mode
+(~100 Hz in air, e.g. q0 = (0.3, -0.2, 0.25, 0.4) rad released from rest) is beyond any
+step of 5 ms or more; Newton then stops with a SimulationError asking to reduce dt.
 """
 
 from __future__ import annotations
@@ -322,32 +327,44 @@ class Chain:
         return ChainState(t1, q1, v1, a1, aux1, force)
 
     def _newton(self, residual, x0: np.ndarray, dq_dx: float, t1: float) -> np.ndarray:
-        """Solve residual(x) = 0; converged when dq_dx * |dx| < tolerance (rad)."""
+        """Solve residual(x) = 0 by Newton's method with a backtracking line search.
+
+        The Jacobian is by forward differences (n is small), refreshed every iteration;
+        converged when the implied joint-angle increment dq_dx * max|dx| is below
+        ``_NEWTON_TOL_RAD``.
+        """
         x = x0.copy()
         n = self.n
         r = residual(x)
-        jac = None
-        for it in range(_NEWTON_MAX_ITER):
-            if jac is None or it % 4 == 3:
-                jac = np.empty((n, n))
-                for k in range(n):
-                    eps = 1e-7 * (1.0 + abs(x[k]))
-                    xk = x.copy()
-                    xk[k] += eps
-                    jac[:, k] = (residual(xk) - r) / eps
+        jac = np.empty((n, n))
+        dx = np.zeros(n)
+        for _ in range(_NEWTON_MAX_ITER):
+            for k in range(n):
+                eps = 1e-7 * (1.0 + abs(x[k]))
+                xk = x.copy()
+                xk[k] += eps
+                jac[:, k] = (residual(xk) - r) / eps
             try:
                 dx = np.linalg.solve(jac, -r)
             except np.linalg.LinAlgError:
                 raise SimulationError(f"chain step singular at t = {t1:.6f} s") from None
-            x = x + dx
-            if not np.all(np.isfinite(x)):
+            norm0 = float(np.linalg.norm(r))
+            lam = 1.0
+            while True:
+                trial = x + lam * dx
+                r_trial = residual(trial)
+                norm = float(np.linalg.norm(r_trial))
+                if (math.isfinite(norm) and norm <= (1.0 - 1e-4 * lam) * norm0) or lam < 1e-3:
+                    break
+                lam *= 0.5
+            if not (np.all(np.isfinite(trial)) and np.all(np.isfinite(r_trial))):
                 raise SimulationError(f"chain Newton iterate became non-finite at t = {t1:.6f} s")
-            r = residual(x)
-            if dq_dx * float(np.max(np.abs(dx))) <= _NEWTON_TOL_RAD:
+            x, r = trial, r_trial
+            if dq_dx * lam * float(np.max(np.abs(dx))) <= _NEWTON_TOL_RAD:
                 return x
         raise SimulationError(
-            f"chain step did not converge at t = {t1:.6f} s (last increment "
-            f"{float(np.max(np.abs(dx))):.3g}); reduce dt"
+            f"chain step did not converge at t = {t1:.6f} s (last joint-angle increment "
+            f"{dq_dx * float(np.max(np.abs(dx))):.3g} rad); reduce dt"
         )
 
     def _generalized_alpha(self, s: ChainState, force, m_a, h, t1):

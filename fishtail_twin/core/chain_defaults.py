@@ -223,7 +223,7 @@ def simulated_tip_amplitude(
     pressure_amplitude_pa: float,
     frequency_hz: float,
     cycles: int = 8,
-    dt: float = 0.005,
+    dt: float = 0.002,
 ) -> float:
     """Time-domain check: half the peak-to-peak fin-tip y over the last 2 cycles, m.
 
