@@ -158,8 +158,8 @@ def plot_tail_motion(a: dict[str, np.ndarray], path: str | Path) -> Path:
     axes[0].set_ylabel("pressure [kPa]")
     q = np.atleast_2d(a["q"])
     for i in range(q.shape[1]):
-        axes[1].plot(a["t"], np.degrees(q[:, i]), lw=1)
-        _label_end(axes[1], a["t"], np.degrees(q[:, i]), f"joint {i + 1}", f"C{i}")
+        axes[1].plot(a["t"], np.degrees(q[:, i]), lw=1, label=f"joint {i + 1}")
+    axes[1].legend(ncol=q.shape[1], fontsize=8, loc="upper left", frameon=False)
     axes[1].set_ylabel("joint angle [deg]")
     axes[2].plot(a["t"], a["tip_y_m"] * 1e3, color="C3")
     axes[2].set_ylabel("tip y [mm]")
