@@ -15,7 +15,10 @@ Coupling scheme (``coupling``):
 * ``"added_mass"`` (default): the hydro generalized force is split as
   Q_h = -M_a qdd + Q_rest. M_a (the panel method's added-mass matrix in joint coordinates)
   goes to the left-hand side of the structure, (M + M_a) qdd_{k+1} + ... = tau_p + Q_rest,
-  and only Q_rest = Q_h,k + M_a,k qdd_k is lagged one step. This removes the added-mass
+  and only Q_rest = Q_h,k + M_a,k qdd_k is lagged: extrapolated to t_{k+1} as
+  2 Q_rest,k - Q_rest,k-1 (second order; plain one-step lagging costs 4-7 % in tip
+  amplitude and mean thrust at dt = 20 ms, the extrapolation 0.2 %, measured against the
+  strong scheme with the stand-in water model). This removes the added-mass
   instability of explicit partitioned coupling (Causin, Gerbeau & Nobile, CMAME 194
   (2005) 4506: lagged coupling is unconditionally unstable once the added-mass ratio
   exceeds a threshold of order 1, whatever dt).
@@ -49,6 +52,7 @@ __all__ = [
     "TwinState",
     "TwinRecord",
     "structure_step",
+    "rest_force",
     "sim_time",
     "summarize",
 ]
@@ -61,30 +65,44 @@ def sim_time(step: int, dt_ns: int) -> float:
     return (step * dt_ns) * 1e-9
 
 
+def rest_force(loads: HydroLoads, qdd: np.ndarray) -> np.ndarray:
+    """Q_rest = Q_h + M_a qdd: the hydro generalized force less its added-mass part, N*m."""
+    return loads.joint_torques + loads.added_mass @ qdd
+
+
 def structure_step(
     chain: Chain,
     state: ChainState,
     pressure_pa: float,
     loads: HydroLoads | None,
+    previous_rest: np.ndarray | None = None,
     coupling: str = "added_mass",
     dt: float | None = None,
-) -> ChainState:
-    """Advance the chain one step under pressure and (lagged) hydro loads.
+) -> tuple[ChainState, np.ndarray | None]:
+    """Advance the chain one step under pressure and the hydro loads of the step's start.
 
     Args:
         chain: the structure.
         state: chain state at t_k.
         pressure_pa: pump pressure at t_{k+1}, Pa.
         loads: hydro loads computed at t_k (None: no water).
+        previous_rest: Q_rest of step k-1 (None at the first step), for the extrapolation.
         coupling: ``"added_mass"`` or ``"lagged"`` (see the module docstring).
         dt: step, s (default: the chain's).
+
+    Returns:
+        The chain state at t_{k+1} and Q_rest of step k (pass it back as
+        ``previous_rest`` next step); None without water or for ``"lagged"``.
     """
     if loads is None:
-        return chain.step(state, pressure_pa, dt=dt)
+        return chain.step(state, pressure_pa, dt=dt), None
     if coupling == "lagged":
-        return chain.step(state, pressure_pa, q_ext=loads.joint_torques, dt=dt)
-    q_rest = loads.joint_torques + loads.added_mass @ state.qdd
-    return chain.step(state, pressure_pa, q_ext=q_rest, added_mass=loads.added_mass, dt=dt)
+        return chain.step(state, pressure_pa, q_ext=loads.joint_torques, dt=dt), None
+    rest = rest_force(loads, state.qdd)
+    # Second-order extrapolation of Q_rest to t_{k+1}: Q(t_k+1) ~ 2 Q_k - Q_{k-1}.
+    predicted = rest if previous_rest is None else 2.0 * rest - previous_rest
+    new = chain.step(state, pressure_pa, q_ext=predicted, added_mass=loads.added_mass, dt=dt)
+    return new, rest
 
 
 @dataclass(frozen=True)
@@ -97,6 +115,7 @@ class TwinState:
         chain: chain state.
         loads: last hydro loads (at t_k), or None before the first solve.
         water: the water model itself (its wake), deep-copied on save.
+        rest: Q_rest of the previous step (added-mass coupling's extrapolation), or None.
     """
 
     step: int
@@ -104,6 +123,7 @@ class TwinState:
     chain: ChainState
     loads: HydroLoads | None
     water: HydroModel | None
+    rest: np.ndarray | None = None
 
 
 @dataclass
@@ -189,14 +209,17 @@ class Twin:
             _check_loads(loads, self.t)
         if self.coupling == "strong" and water is not None:
             chain1, water, loads1 = self._strong_step(s.chain, p1, water, loads)
+            rest = None
         else:
-            chain1 = structure_step(self.chain, s.chain, p1, loads, self.coupling, dt=self.dt)
+            chain1, rest = structure_step(
+                self.chain, s.chain, p1, loads, s.rest, self.coupling, dt=self.dt
+            )
             _check_chain(chain1, t1)
             loads1 = None
             if water is not None:
                 loads1 = water.step(self.chain.kinematics(chain1))
                 _check_loads(loads1, t1)
-        self.state = TwinState(k1, pump.state, chain1, loads1, water)
+        self.state = TwinState(k1, pump.state, chain1, loads1, water, rest)
         return self.state
 
     def _strong_step(self, chain0: ChainState, p1: float, water: HydroModel, loads0: HydroLoads):
@@ -207,7 +230,7 @@ class Twin:
         The converged state satisfies the monolithic equations at t_{k+1}, whatever M_a is.
         """
         m_a = loads0.added_mass
-        guess = loads0.joint_torques + m_a @ chain0.qdd
+        guess = rest_force(loads0, chain0.qdd)
         omega, r_prev = 1.0, None
         for _ in range(self.max_subiterations):
             chain1 = self.chain.step(chain0, p1, q_ext=guess, added_mass=m_a, dt=self.dt)
@@ -215,7 +238,7 @@ class Twin:
             trial = copy.deepcopy(water)
             loads1 = trial.step(self.chain.kinematics(chain1))
             _check_loads(loads1, chain1.t)
-            r = loads1.joint_torques + m_a @ chain1.qdd - guess
+            r = rest_force(loads1, chain1.qdd) - guess
             scale = max(float(np.max(np.abs(loads1.joint_torques))), 1e-12)
             if float(np.max(np.abs(r))) <= self.strong_tol * scale:
                 return chain1, trial, loads1

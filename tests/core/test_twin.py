@@ -1,0 +1,81 @@
+"""Coupled twin: the added-mass scheme is stable where lagged coupling diverges, matches the
+strongly coupled reference, resumes from saved state, and stops on non-finite values."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from fishtail_twin.config import load_config
+from fishtail_twin.core.scenario import Case, make_water, run_case
+from fishtail_twin.core.twin import Twin, summarize
+from fishtail_twin.errors import SimulationError
+
+
+@pytest.fixture(scope="module")
+def cfg():
+    return load_config()
+
+
+def test_lagged_coupling_diverges_at_real_density_ratio(cfg):
+    # Explicit coupling with the full added mass lagged one step: the added-mass ratio of
+    # the default tail in water is > 1, so the iteration is unstable (Causin et al. 2005).
+    twin = Twin(cfg, make_water(cfg, "standin"), coupling="lagged")
+    with pytest.raises(SimulationError, match="diverged|non-finite"):
+        twin.run(2.0)
+
+
+def test_added_mass_ratio_of_default_tail_is_order_one(cfg):
+    twin = Twin(cfg, make_water(cfg, "standin"))
+    twin.step()
+    m_s = twin.chain.mass_matrix(np.zeros(4))
+    m_a = twin.state.loads.added_mass
+    ratio = np.trace(m_a) / np.trace(m_s)
+    assert ratio > 1.0, ratio  # why the lagged scheme cannot work
+
+
+@pytest.mark.parametrize("water", ["standin"])
+def test_added_mass_scheme_matches_strong_reference(cfg, water):
+    ref = run_case(cfg, Case(cycles=5, water=water, coupling="strong")).stats
+    got = run_case(cfg, Case(cycles=5, water=water, coupling="added_mass")).stats
+    # Issue 4: within 1 % of the sub-iterated reference on mean thrust and tip amplitude.
+    np.testing.assert_allclose(got["mean_thrust_N"], ref["mean_thrust_N"], rtol=0.01)
+    np.testing.assert_allclose(got["tip_amplitude_m"], ref["tip_amplitude_m"], rtol=0.01)
+
+
+def test_save_and_restore_resumes_bit_identically(cfg):
+    twin = Twin(cfg, make_water(cfg, "standin"))
+    twin.run(0.5)
+    saved = twin.save()
+    a = twin.run(0.5).arrays()
+    twin.restore(saved)
+    b = twin.run(0.5).arrays()
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key])
+
+
+def test_non_finite_load_is_caught_with_quantity_and_time(cfg):
+    water = make_water(cfg, "standin")
+    real_step = water.step
+
+    def poisoned(kin):
+        loads = real_step(kin)
+        if kin.t > 0.1:
+            return dataclasses.replace(loads, joint_torques=loads.joint_torques * np.nan)
+        return loads
+
+    water.step = poisoned
+    twin = Twin(cfg, water)
+    with pytest.raises(
+        SimulationError, match=r"hydro joint_torques became non-finite at t = 0\.12"
+    ):
+        twin.run(1.0)
+    assert twin.state.step == 5  # the bad step was not committed
+
+
+def test_summary_drops_transient_and_averages_whole_cycles(cfg):
+    res = run_case(cfg, Case(cycles=4, water="none"))
+    s = summarize(res.record, cfg.pump.frequency_hz, 2)
+    assert s["cycles_averaged"] == 2 and s["cycles_dropped"] == 2
+    assert s["mean_thrust_N"] == 0.0  # no water, no force
+    assert s["tip_amplitude_m"] > 0
