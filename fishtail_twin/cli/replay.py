@@ -1,0 +1,64 @@
+"""``fishtail-twin replay PATH [-r RATE] [-l] [--clock] ...``: republish a recording."""
+
+from __future__ import annotations
+
+import argparse
+
+from fishtail_twin.cli._common import print_json
+
+COMMAND = "replay"
+HELP = "replay a recording onto its topics with the recorded timing (like ros2 bag play)"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("path", help="bag directory or .mcap file")
+    parser.add_argument("-r", "--rate", type=float, default=1.0, help="time scale (2 = twice)")
+    parser.add_argument("-l", "--loop", action="store_true", help="start again at the end")
+    parser.add_argument("--clock", action="store_true", help="publish /clock from log times")
+    parser.add_argument("--topics", nargs="+", metavar="T", help="replay only these topics")
+    parser.add_argument(
+        "--start-offset",
+        type=float,
+        default=0.0,
+        metavar="S",
+        help="skip the first S seconds of the recording",
+    )
+    parser.add_argument(
+        "--remap",
+        action="append",
+        default=[],
+        metavar="FROM:=TO",
+        help="publish topic FROM as TO (repeatable)",
+    )
+    parser.add_argument(
+        "--wait-for-subscribers",
+        type=float,
+        default=2.0,
+        metavar="S",
+        help="wait at most S s for every topic to have a subscriber (default 2)",
+    )
+    parser.add_argument("--json", action="store_true", help="print counts and timing as JSON")
+
+
+def run(args: argparse.Namespace) -> int:
+    from fishtail_twin.ros.player import parse_remaps, play
+
+    result = play(
+        args.path,
+        rate=args.rate,
+        loop=args.loop,
+        clock=args.clock,
+        topics=args.topics,
+        start_offset_s=args.start_offset,
+        remap=parse_remaps(args.remap),
+        wait_for_subscribers_s=args.wait_for_subscribers,
+    )
+    if args.json:
+        print_json(result)
+    else:
+        print(
+            f"published {result['published']} messages ({result['loops']} pass(es)); "
+            f"lateness median {result['lateness_median_ms']} ms, "
+            f"p99 {result['lateness_p99_ms']} ms"
+        )
+    return 0
