@@ -1,0 +1,118 @@
+"""``fishtail-twin calibrate`` exit codes and outputs (in-process, via cli.main)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fishtail_twin.cli import main
+from fishtail_twin.config import ChainConfig, load_section
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "fe_tables"
+TIP, PRESS = str(EXAMPLES / "tip_force.csv"), str(EXAMPLES / "pressure.csv")
+
+
+def test_calibrate_examples_json(tmp_path, capsys):
+    out = tmp_path / "chain.yaml"
+    fig = tmp_path / "fig5.png"
+    rc = main(
+        [
+            "calibrate",
+            "--tip-force",
+            TIP,
+            "--pressure",
+            PRESS,
+            "-o",
+            str(out),
+            "--plot",
+            str(fig),
+            "--json",
+        ]
+    )
+    assert rc == 0
+    result = json.loads(capsys.readouterr().out)
+    # the known chain of examples/fe_tables/make_tables.py (tables written to 12 digits)
+    np.testing.assert_allclose(result["stiffness_Nm_per_rad"], [1.0, 0.6, 0.35, 0.15], rtol=1e-9)
+    np.testing.assert_allclose(
+        result["torque_poly_coeffs"],
+        [[4e-7, 4e-13], [3e-7, 2e-13], [2e-7, 2e-13], [1e-7, 1.5e-13]],
+        rtol=1e-8,
+    )
+    assert result["max_abs_angle_error_rad"] < 1e-10
+    chain = load_section(out, ChainConfig)  # the written file loads directly
+    np.testing.assert_allclose(
+        chain.stiffness_nm_per_rad, result["stiffness_Nm_per_rad"], rtol=1e-15
+    )
+    assert chain.torque_poly_order == 2
+    assert fig.read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize(
+    "tip_text,message",
+    [
+        ("force_N,theta_1_rad\n0,0\n1,1\n2,2\n", "missing column 'theta_2_rad'"),
+        ("force_N,theta_1_rad,theta_2_rad,theta_3_rad,theta_4_rad\n0,0,0,0,0\n", "too few rows"),
+        (
+            "force_N,theta_1_rad,theta_2_rad,theta_3_rad,theta_4_rad\n0,0,0,0,0\n2,.1,.1,.1,.1\n1,.2,.2,.2,.2\n",
+            "not strictly monotonic",
+        ),
+        (
+            "force_N,theta_1_rad,theta_2_rad,theta_3_rad,theta_4_rad\n0,0,0,0,0\n1,.1,.1,NaN,.1\n2,.2,.2,.2,.2\n",
+            "finite",
+        ),
+    ],
+)
+def test_bad_table_exit_2(tmp_path, capsys, tip_text, message):
+    tip = tmp_path / "tip.csv"
+    tip.write_text(tip_text)
+    rc = main(
+        ["calibrate", "--tip-force", str(tip), "--pressure", PRESS, "-o", str(tmp_path / "o.yaml")]
+    )
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert message in err and err.count("\n") == 1 and "Traceback" not in err
+    assert not (tmp_path / "o.yaml").exists()
+
+
+def test_missing_file_and_bad_output_dir_exit_2(tmp_path, capsys):
+    rc = main(
+        [
+            "calibrate",
+            "--tip-force",
+            str(tmp_path / "no.csv"),
+            "--pressure",
+            PRESS,
+            "-o",
+            str(tmp_path / "o.yaml"),
+        ]
+    )
+    assert rc == 2 and "file not found" in capsys.readouterr().err
+    rc = main(
+        [
+            "calibrate",
+            "--tip-force",
+            TIP,
+            "--pressure",
+            PRESS,
+            "-o",
+            str(tmp_path / "no" / "o.yaml"),
+        ]
+    )
+    assert rc == 2 and "does not exist" in capsys.readouterr().err
+    rc = main(
+        [
+            "calibrate",
+            "--tip-force",
+            TIP,
+            "--pressure",
+            PRESS,
+            "-o",
+            str(tmp_path / "o.yaml"),
+            "--order",
+            "0",
+        ]
+    )
+    assert rc == 2 and "--order" in capsys.readouterr().err
