@@ -1,0 +1,73 @@
+"""``fishtail-twin launch``: run the ROS twin (pump, dynamics, hydro [+ recorder])."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from fishtail_twin.cli._common import add_config_argument, print_json
+
+COMMAND = "launch"
+HELP = "launch the ROS 2 twin: one process per node (or --composed), lockstep or real time"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_config_argument(parser)
+    parser.add_argument(
+        "--duration", type=float, default=5.0, metavar="SIM_SECONDS", help="sim time to run"
+    )
+    parser.add_argument("--record", metavar="PATH", help="record every /fishtail topic to PATH")
+    parser.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
+    parser.add_argument("--composed", action="store_true", help="all nodes in this process")
+    parser.add_argument("--domain-id", type=int, metavar="N", help="ROS_DOMAIN_ID (0..101)")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON")
+
+
+def run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from fishtail_twin.ros.launch import launch_twin
+
+    bar = tqdm(
+        total=round(args.duration, 6),
+        unit="sim s",
+        file=sys.stderr,
+        disable=args.json or not sys.stderr.isatty(),
+        bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} sim s [{elapsed}<{remaining}]",
+    )
+
+    def progress(t: float) -> None:
+        bar.n = min(t, bar.total)
+        bar.refresh()
+
+    try:
+        result = launch_twin(
+            args.config,
+            args.duration,
+            mode=args.mode,
+            composed=args.composed,
+            record=args.record,
+            domain_id=args.domain_id,
+            on_progress=progress,
+        )
+    finally:
+        bar.close()
+    if args.json:
+        print_json(result.to_json())
+    else:
+        thrust = "n/a" if result.mean_thrust_N is None else f"{result.mean_thrust_N:.5f} N"
+        print(
+            f"{result.mode}{' composed' if result.composed else ''}: "
+            f"{result.sim_time_s:.3f} sim s in {result.wall_time_s:.3f} wall s "
+            f"(real-time factor {result.real_time_factor:.2f}, {result.steps} steps, "
+            f"start-up {result.startup_s:.2f} s), mean thrust {thrust}"
+        )
+        for name, st in result.nodes.items():
+            print(f"  {name:9s} pid {st.pid:<7d} {st.status} (exit {st.exit_code})")
+    if result.interrupted:
+        return 130
+    if not result.ok:
+        if not args.json:
+            print(f"fishtail-twin launch: error: {result.message}", file=sys.stderr)
+        return 1
+    return 0

@@ -1,0 +1,200 @@
+"""``/fishtail/dynamics``: the spring chain as a ROS node; the only node that advances sim time.
+
+Lockstep handshake (one step in flight; every message stamped with sim time; topics from
+``topics.yaml``, reliable + transient_local so a late match never loses the step in flight):
+
+1. with state_k at t_k it publishes ``joint_states`` (q rad, qd rad/s, effort = pressure
+   torque tau_p(p_k) N*m), ``link_poses``, ``joint_accelerations`` (qdd rad/s^2 as a stamped
+   array, exact float t_k in data[0]; see :mod:`fishtail_twin.ros.convert`) and then, if
+   t_{k+1} <= the run limit, ``/clock`` = t_{k+1};
+2. the pump answers the clock with p_{k+1} (stamp t_{k+1}); the hydro node answers the
+   joint state with loads_k: ``hydro/joint_torques`` (effort = Q_h, stamp t_k) and
+   ``hydro/added_mass`` (M_a, stamped array with t_k);
+3. with p_{k+1}, Q_h,k and M_a,k it calls :func:`fishtail_twin.core.twin.structure_step`
+   (added mass on the structure side, the rest extrapolated from steps k and k-1, exactly
+   as the offline twin) and goes back to 1 with k + 1.
+
+Sim time starts when a ``run_until`` message (std_msgs/Float64, s) arrives: the launcher
+sends it once the graph is up; a later one extends or shortens the run.
+
+``time_mode`` (node parameter, ``lockstep`` default): ``realtime`` paces step 1 so that t_k is
+published no earlier than t_k after the start on the wall clock (steady clock); when the
+twin cannot keep up it logs the measured lag, at most once a second.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+
+from fishtail_twin.config import ChainConfig, RobotConfig, TopicsConfig, TwinConfig, load_config
+from fishtail_twin.core.chain import Chain
+from fishtail_twin.core.hydro.loads import HydroLoads
+from fishtail_twin.core.twin import structure_step
+from fishtail_twin.errors import ConfigError
+from fishtail_twin.ros import convert, topics
+from fishtail_twin.ros.params import ConfigParameters
+from fishtail_twin.ros.spin import run_node
+
+__all__ = ["DynamicsNode", "MODES", "main"]
+
+MODES = ("lockstep", "realtime")
+
+
+class DynamicsNode(Node):
+    """Chain dynamics node; see the module docstring for the step handshake."""
+
+    def __init__(self, namespace: str = "/fishtail", **kwargs: Any):
+        super().__init__("dynamics", namespace=namespace, **kwargs)
+        self.topics = ConfigParameters(self, TopicsConfig).config
+        robot = ConfigParameters(self, RobotConfig).config
+        chain_cfg = ConfigParameters(self, ChainConfig).config
+        self.mode = self.declare_parameter(
+            "time_mode",
+            "lockstep",
+            ParameterDescriptor(description="lockstep | realtime", read_only=True),
+        ).value
+        if self.mode not in MODES:
+            raise ConfigError(f"expected one of {list(MODES)}, got {self.mode!r}", key="time_mode")
+        self.chain = Chain(robot, chain_cfg)
+        self.dt_ns = int(round(chain_cfg.dt_s * 1e9))
+        if self.dt_ns < 1:
+            raise ConfigError("expected a step of at least 1 ns", key="dt_s")
+        self.dt = self.dt_ns * 1e-9
+        self.state = self.chain.initial_state(0.0)
+        self.k = 0
+        self.pressure_pa = 0.0
+        self._rest: np.ndarray | None = None  # Q_rest of the previous step (extrapolation)
+        self.run_until_ns: int | None = None
+        self._pressure: dict[int, float] = {}
+        self._torques: dict[int, np.ndarray] = {}
+        self._added: dict[float, np.ndarray] = {}
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._wall0 = 0.0
+        self._pace_timer = None
+        self._last_lag_log = -1e9
+        self.max_lag_s = 0.0
+        self._published_ns = -1  # stamp of the last state published
+        self._requested_ns = 0  # last /clock published
+        t = self.topics
+        self._pub_js = topics.publisher(self, t.joint_states)
+        self._pub_poses = topics.publisher(self, t.link_poses)
+        self._pub_qdd = topics.publisher(self, t.joint_accelerations)
+        self._pub_clock = topics.publisher(self, t.clock)
+        topics.subscription(self, t.pressure, self._on_pressure)
+        topics.subscription(self, t.hydro_joint_torques, self._on_torques)
+        topics.subscription(self, t.hydro_added_mass, self._on_added_mass)
+        topics.subscription(self, t.run_until, self._on_run_until)
+
+    # ------------------------------------------------------------------ inputs
+    def _on_run_until(self, msg: Any) -> None:
+        first = self.run_until_ns is None
+        self.run_until_ns = convert.seconds_to_ns(float(msg.data))
+        if first:
+            self._wall0 = time.monotonic()
+            self._publish_state()
+        elif self._published_ns == self.k * self.dt_ns:
+            self._request_next()
+
+    def _on_pressure(self, msg: Any) -> None:
+        ns, p = convert.pressure_from_msg(msg)
+        if ns == (self.k + 1) * self.dt_ns:
+            self._pressure[ns] = p
+            self._try_step()
+
+    def _on_torques(self, msg: Any) -> None:
+        ns, _, _, effort = convert.joint_state_arrays(msg)
+        if ns == self.k * self.dt_ns:
+            self._torques[ns] = effort
+            self._try_step()
+
+    def _on_added_mass(self, msg: Any) -> None:
+        t, m_a = convert.stamped_array_from_msg(msg)
+        if t == self.state.t:
+            self._added[t] = m_a
+            self._try_step()
+
+    # ------------------------------------------------------------------ stepping
+    def _try_step(self) -> None:
+        ns0, ns1 = self.k * self.dt_ns, (self.k + 1) * self.dt_ns
+        if ns1 not in self._pressure or ns0 not in self._torques or self.state.t not in self._added:
+            return
+        p1 = self._pressure.pop(ns1)
+        m_a = self._added.pop(self.state.t)
+        # Only joint_torques and added_mass enter structure_step; the rest is not sent.
+        n = self.chain.n
+        loads = HydroLoads(
+            t=self.state.t,
+            joint_torques=self._torques.pop(ns0),
+            added_mass=m_a,
+            force=np.zeros(3),
+            moment=np.zeros(3),
+            link_forces=np.zeros((n, 3)),
+            link_moments=np.zeros((n, 3)),
+            power=0.0,
+        )
+        # structure_step returns Q_rest of this step; it is fed back next step (extrapolation).
+        self.state, self._rest = structure_step(
+            self.chain, self.state, p1, loads, self._rest, dt=self.dt
+        )
+        self.k += 1
+        self.pressure_pa = p1
+        if self.mode == "realtime":
+            self._pace()
+        else:
+            self._publish_state()
+
+    def _pace(self) -> None:
+        """Real time: publish state_k at wall time t_k after the start, or now if late."""
+        due = self._wall0 + self.k * self.dt
+        lag = time.monotonic() - due
+        if lag < 0.0:
+            self._pace_timer = self.create_timer(-lag, self._on_pace, clock=self._steady)
+            return
+        self.max_lag_s = max(self.max_lag_s, lag)
+        now = time.monotonic()
+        if lag > self.dt and now - self._last_lag_log >= 1.0:
+            self._last_lag_log = now
+            self.get_logger().warning(
+                f"real-time mode is behind the wall clock by {lag:.3f} s at t = "
+                f"{self.state.t:.3f} s (real-time factor {self.state.t / (now - self._wall0):.2f})"
+            )
+        self._publish_state()
+
+    def _on_pace(self) -> None:
+        if self._pace_timer is not None:
+            self.destroy_timer(self._pace_timer)
+            self._pace_timer = None
+        self._publish_state()
+
+    def _publish_state(self) -> None:
+        ns = self.k * self.dt_ns
+        s = self.state
+        kin = self.chain.kinematics(s)
+        self._pub_js.publish(
+            convert.joint_state_msg(ns, s.q, s.qd, self.chain.pressure_torque(self.pressure_pa))
+        )
+        self._pub_poses.publish(convert.link_poses_msg(ns, kin))
+        self._pub_qdd.publish(convert.stamped_array_msg(s.t, s.qdd, ["joint"]))
+        self._published_ns = ns
+        self._request_next()
+
+    def _request_next(self) -> None:
+        """Publish /clock = t_{k+1} once, if the run limit allows it."""
+        ns1 = (self.k + 1) * self.dt_ns
+        if self.run_until_ns is None or ns1 > self.run_until_ns or ns1 <= self._requested_ns:
+            return
+        self._requested_ns = ns1
+        self._pub_clock.publish(convert.clock_msg(ns1))
+
+
+def main(args: Sequence[str] | None = None, cfg: TwinConfig | None = None) -> int:
+    """Run the dynamics node (``args``: ROS arguments)."""
+    namespace = (cfg or load_config()).topics.namespace
+    return run_node(lambda: DynamicsNode(namespace), args)

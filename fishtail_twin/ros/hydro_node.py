@@ -1,0 +1,131 @@
+"""``/fishtail/hydro``: the water model as a ROS node (thin adapter).
+
+For each chain state it receives (``joint_states`` q, qd and ``joint_accelerations`` qdd,
+paired by stamp; see :mod:`fishtail_twin.ros.dynamics_node`) it rebuilds the link
+kinematics with :meth:`Chain.kinematics`, calls the model's ``step(kin)`` once and
+publishes, all stamped with that state's sim time:
+
+* ``hydro/added_mass``: M_a (N x N, kg*m^2, stamped array) and ``hydro/joint_torques``
+  (JointState, effort = generalized hydro torques Q_h incl. -M_a qdd, N*m): the lockstep
+  answer the dynamics node waits for;
+* ``hydro/wrench``: total force and moment on the fish, frame ``fish_body`` (force.x =
+  thrust N, force.y = side force N, torque.z = yaw moment about the body origin N*m);
+* ``hydro/link_wrenches/link_i``: force on link i and moment about its joint;
+* ``hydro/markers`` (at most ``markers_rate_hz`` in sim time): line lists of the tail and,
+  if the model offers ``marker_segments()``, of its panels and wake.
+
+The model is chosen by ``model`` in ``hydro.yaml``: ``panel`` (the panel method) or
+``standin`` (the strip-theory stand-in, :mod:`fishtail_twin.core.hydro.standin`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from rclpy.node import Node
+
+from fishtail_twin.config import HydroConfig, RobotConfig, TopicsConfig, TwinConfig, load_config
+from fishtail_twin.core.chain import Chain, ChainState
+from fishtail_twin.core.kinematics import LinkKinematics
+from fishtail_twin.core.scenario import make_water
+from fishtail_twin.ros import convert, topics
+from fishtail_twin.ros.params import ConfigParameters
+from fishtail_twin.ros.spin import run_node
+
+__all__ = ["HydroNode", "tail_segments", "main"]
+
+
+def tail_segments(kin: LinkKinematics) -> np.ndarray:
+    """Centre line of the tail bars and the fin at z = 0, (N + 1, 2, 3) segments, m."""
+    pts = np.vstack([kin.joint_xy, kin.tip_xy[None, :]])
+    seg = np.zeros((pts.shape[0] - 1, 2, 3))
+    seg[:, 0, :2] = pts[:-1]
+    seg[:, 1, :2] = pts[1:]
+    return seg
+
+
+class HydroNode(Node):
+    """Hydro node.
+
+    Args:
+        base: the config directory's full config; only its ``chain`` section is used (for
+            the kinematics), the rest comes from this node's parameters.
+        namespace: node namespace (``topics.yaml``'s).
+    """
+
+    def __init__(self, base: TwinConfig, namespace: str = "/fishtail", **kwargs: Any):
+        super().__init__("hydro", namespace=namespace, **kwargs)
+        self.topics = ConfigParameters(self, TopicsConfig).config
+        robot = ConfigParameters(self, RobotConfig).config
+        hydro = ConfigParameters(self, HydroConfig).config
+        cfg = dataclasses.replace(base, robot=robot, hydro=hydro, topics=self.topics)
+        self.chain = Chain(cfg.robot, cfg.chain)
+        self.water = make_water(cfg, hydro.model)
+        self.get_logger().info(f"water model: {hydro.model} ({type(self.water).__name__})")
+        self.steps = 0
+        self._q: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._qdd: dict[int, tuple[float, np.ndarray]] = {}
+        self._done_ns = -1
+        self._marker_period_ns = int(round(1e9 / self.topics.markers_rate_hz))
+        self._marker_ns = -self._marker_period_ns
+        t = self.topics
+        self._pub_added = topics.publisher(self, t.hydro_added_mass)
+        self._pub_torques = topics.publisher(self, t.hydro_joint_torques)
+        self._pub_wrench = topics.publisher(self, t.hydro_wrench)
+        self._pub_links = [
+            topics.publisher(self, t.hydro_link_wrench, f"{t.hydro_link_wrench.name}/link_{i + 1}")
+            for i in range(robot.n_links)
+        ]
+        self._pub_markers = topics.publisher(self, t.hydro_markers)
+        topics.subscription(self, t.joint_states, self._on_joint_states)
+        topics.subscription(self, t.joint_accelerations, self._on_qdd)
+
+    def _on_joint_states(self, msg: Any) -> None:
+        ns, q, qd, _ = convert.joint_state_arrays(msg)
+        if ns > self._done_ns:
+            self._q[ns] = (q, qd)
+            self._try_solve(ns)
+
+    def _on_qdd(self, msg: Any) -> None:
+        t, qdd = convert.stamped_array_from_msg(msg)
+        ns = convert.seconds_to_ns(t)
+        if ns > self._done_ns:
+            self._qdd[ns] = (t, qdd)
+            self._try_solve(ns)
+
+    def _try_solve(self, ns: int) -> None:
+        if ns not in self._q or ns not in self._qdd:
+            return
+        (q, qd), (t, qdd) = self._q.pop(ns), self._qdd.pop(ns)
+        self._done_ns = ns
+        for pending in (self._q, self._qdd):  # drop older unpaired replays
+            for old in [k for k in pending if k <= ns]:
+                del pending[old]
+        state = ChainState(t, q, qd, qdd, qdd.copy(), np.zeros_like(q))
+        kin = self.chain.kinematics(state)
+        loads = self.water.step(kin)
+        self.steps += 1
+        self._pub_added.publish(convert.stamped_array_msg(t, loads.added_mass, ["row", "col"]))
+        self._pub_torques.publish(convert.joint_state_msg(ns, effort=loads.joint_torques))
+        self._pub_wrench.publish(convert.wrench_msg(ns, loads.force, loads.moment))
+        for i, pub in enumerate(self._pub_links):
+            pub.publish(convert.wrench_msg(ns, loads.link_forces[i], loads.link_moments[i]))
+        if ns - self._marker_ns >= self._marker_period_ns:
+            self._marker_ns = ns
+            self._publish_markers(ns, kin)
+
+    def _publish_markers(self, ns: int, kin: LinkKinematics) -> None:
+        segments = {"tail": tail_segments(kin)}
+        extra = getattr(self.water, "marker_segments", None)
+        if callable(extra):
+            segments.update(extra())
+        self._pub_markers.publish(convert.line_markers_msg(ns, segments))
+
+
+def main(args: Sequence[str] | None = None, cfg: TwinConfig | None = None) -> int:
+    """Run the hydro node (``args``: ROS arguments)."""
+    base = cfg or load_config()
+    return run_node(lambda: HydroNode(base, base.topics.namespace), args)

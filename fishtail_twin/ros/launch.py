@@ -1,0 +1,609 @@
+"""Launcher and supervisor of the ROS twin (there is no ``launch_ros`` wheel).
+
+``launch_twin(...)`` starts the pump, dynamics and hydro nodes (and the recorder with
+``record``), each as its own OS process ``fishtail-twin node NAME`` by default or all in
+this process on one SingleThreadedExecutor (``composed=True``). It then:
+
+1. waits until the graph is up: every node discovered, every handshake topic with its
+   publisher and subscriber, and the launcher's own subscriptions matched; no fixed
+   sleeps, only ``spin_once`` with a deadline;
+2. starts sim time by publishing ``run_until`` (the dynamics node advances it, lockstep or
+   real time) and follows the run on ``joint_states`` and ``hydro/wrench``;
+3. ends at ``duration_s`` of sim time, on SIGINT/SIGTERM (forwarded to the nodes as
+   SIGINT), or when a node dies: it names the node, prints its last log lines, stops the
+   others (SIGINT, then SIGKILL after ``stop_timeout_s``) and returns a failed result.
+   Fast DDS shared memory left by killed processes is cleaned up.
+
+:class:`TwinLaunch` is the same machinery step by step (``start``, ``run_until``,
+``stop``) for tests and scripts that act on the twin while it runs.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from fishtail_twin.config import TwinConfig, load_config
+from fishtail_twin.errors import InputError, SimulationError
+from fishtail_twin.ros.env import ros_environment
+from fishtail_twin.ros.shm import cleanup_fastdds_shm
+
+__all__ = ["NodeStatus", "LaunchResult", "TwinLaunch", "launch_twin", "TWIN_NODES"]
+
+#: The twin's nodes, in start order.
+TWIN_NODES = ("pump", "dynamics", "hydro")
+_MODES = ("lockstep", "realtime")
+_TAIL_LINES = 15
+
+
+@dataclass
+class NodeStatus:
+    """What became of one node.
+
+    Attributes:
+        name: node (``pump``, ``dynamics``, ``hydro``, ``recorder``).
+        pid: its process id (this process's in composed mode).
+        status: ``running``, ``stopped`` (ended cleanly when asked), ``killed`` (did not stop
+            in time), or ``died`` (ended on its own).
+        exit_code: process exit code (negative: signal), None while running.
+        log: its stdout/stderr file.
+    """
+
+    name: str
+    pid: int
+    status: str = "running"
+    exit_code: int | None = None
+    log: str = ""
+
+
+@dataclass
+class LaunchResult:
+    """Summary of a launched run (the ``launch --json`` keys)."""
+
+    sim_time_s: float = 0.0
+    wall_time_s: float = 0.0
+    real_time_factor: float = 0.0
+    steps: int = 0
+    mean_thrust_N: float | None = None
+    mean_thrust_window_s: list[float] = field(default_factory=list)
+    startup_s: float = 0.0
+    mode: str = "lockstep"
+    composed: bool = False
+    ok: bool = True
+    failed_node: str | None = None
+    interrupted: bool = False
+    message: str = ""
+    nodes: dict[str, NodeStatus] = field(default_factory=dict)
+    #: raw CDR payloads per collected topic name (``collect=``), in arrival order.
+    messages: dict[str, list[bytes]] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready dict (without the collected payloads)."""
+        d = asdict(self)
+        d.pop("messages")
+        d["nodes"] = {
+            k: {kk: vv for kk, vv in v.items() if kk != "name"} for k, v in d["nodes"].items()
+        }
+        return d
+
+
+def _tail(path: str, n: int = _TAIL_LINES) -> list[str]:
+    try:
+        with open(path, errors="replace") as f:
+            return f.readlines()[-n:]
+    except OSError:
+        return []
+
+
+class TwinLaunch:
+    """The launched twin, step by step. Use as a context manager (``stop`` on exit).
+
+    Args:
+        config_dir: params-file directory (default: the repository's ``msgs_config/``).
+        mode: ``lockstep`` or ``realtime``.
+        composed: run the three nodes in this process on one executor.
+        record: bag path; starts ``fishtail-twin node recorder`` with ``-o PATH -a``.
+        domain_id: ROS_DOMAIN_ID for every process (default: the environment's).
+        node_args: extra ROS arguments per node name, e.g. ``{"pump": ["-p", "x:=1.0"]}``.
+        collect: topic names whose raw payloads are kept in ``result.messages``.
+        log_dir: where the node logs go (default: a new temp dir).
+        startup_timeout_s: deadline for the graph to come up.
+        stall_timeout_s: a run that makes no sim-time progress this long fails.
+        stop_timeout_s: time a node gets to exit on SIGINT before SIGKILL.
+        echo: print a dead node's last log lines on stderr.
+    """
+
+    def __init__(
+        self,
+        config_dir: str | os.PathLike | None = None,
+        *,
+        mode: str = "lockstep",
+        composed: bool = False,
+        record: str | os.PathLike | None = None,
+        domain_id: int | None = None,
+        node_args: dict[str, Sequence[str]] | None = None,
+        collect: Sequence[str] = (),
+        log_dir: str | os.PathLike | None = None,
+        startup_timeout_s: float = 30.0,
+        stall_timeout_s: float = 30.0,
+        stop_timeout_s: float = 1.0,
+        echo: bool = True,
+    ):
+        if mode not in _MODES:
+            raise InputError(f"--mode must be one of {list(_MODES)}, got {mode!r}")
+        if domain_id is not None and not 0 <= int(domain_id) <= 101:
+            raise InputError(f"--domain-id must be in 0..101 (Fast DDS ports), got {domain_id}")
+        self.cfg: TwinConfig = load_config(config_dir)
+        self.mode = mode
+        self.composed = composed
+        self.record = record
+        self.domain_id = domain_id
+        self.node_args = {k: list(v) for k, v in (node_args or {}).items()}
+        self.collect = list(collect)
+        base = os.environ.get("ROS_LOG_DIR") or None
+        self.log_dir = Path(log_dir or tempfile.mkdtemp(prefix="fishtail_launch_", dir=base))
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        self.startup_timeout_s = startup_timeout_s
+        self.stall_timeout_s = stall_timeout_s
+        self.stop_timeout_s = stop_timeout_s
+        self.echo = echo
+        self.env = ros_environment(domain_id)
+        self.env["ROS_LOG_DIR"] = str(self.log_dir)
+        self.procs: dict[str, subprocess.Popen] = {}
+        self.result = LaunchResult(mode=mode, composed=composed)
+        self._ctx = None
+        self._executor = None
+        self._node = None
+        self._inproc: list[Any] = []
+        self._last_ns = -1
+        self._thrust: list[tuple[int, float]] = []
+        self._signal = 0
+        self._old_handlers: dict[int, Any] = {}
+        self._t_run0 = 0.0
+        self._started = False
+
+    # ------------------------------------------------------------------ context manager
+    def __enter__(self) -> TwinLaunch:
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.stop()
+
+    # ------------------------------------------------------------------ start
+    def _spawn(self, name: str, extra: list[str]) -> None:
+        log = self.log_dir / f"{name}.log"
+        cmd = [sys.executable, "-m", "fishtail_twin", "node", "--config", self.cfg.directory, name]
+        if name != "recorder":
+            cmd += ["--ros-args", *extra]
+        else:
+            cmd += extra
+        with open(log, "w") as out:
+            proc = subprocess.Popen(
+                cmd,
+                stdout=out,
+                stderr=subprocess.STDOUT,
+                stdin=subprocess.DEVNULL,
+                env=self.env,
+                start_new_session=True,  # signals are forwarded by us, not by the terminal
+            )
+        self.procs[name] = proc
+        self.result.nodes[name] = NodeStatus(name=name, pid=proc.pid, log=str(log))
+
+    def _node_extra(self, name: str) -> list[str]:
+        extra = list(self.node_args.get(name, []))
+        if name == "dynamics":
+            extra = ["-p", f"time_mode:={self.mode}", *extra]
+        return extra
+
+    def start(self) -> float:
+        """Start every node and wait until the graph is up; returns the start-up time, s.
+
+        Raises:
+            SimulationError: if a node dies or the graph is not up by the deadline (the
+                nodes are stopped first).
+        """
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.signals import SignalHandlerOptions
+
+        t0 = time.monotonic()
+        self._install_signal_handlers()
+        os.environ.update({k: v for k, v in self.env.items() if k.startswith(("ROS_", "FAST"))})
+        if self.record is not None:
+            self._require_recorder()
+        names = [] if self.composed else list(TWIN_NODES)
+        for name in names:
+            self._spawn(name, self._node_extra(name))
+        if self.record is not None:
+            self._spawn("recorder", ["-o", str(self.record), "-a"])
+        self._ctx = Context()
+        rclpy.init(
+            args=self._composed_args() if self.composed else None,
+            context=self._ctx,
+            domain_id=self.domain_id,
+            signal_handler_options=SignalHandlerOptions.NO,
+        )
+        self._executor = SingleThreadedExecutor(context=self._ctx)
+        if self.composed:
+            self._start_composed()
+        self._make_launcher_node()
+        try:
+            self._wait_for_graph(t0 + self.startup_timeout_s)
+        except BaseException:
+            self.stop()
+            raise
+        self.result.startup_s = time.monotonic() - t0
+        return self.result.startup_s
+
+    def _require_recorder(self) -> None:
+        import importlib.util
+
+        if importlib.util.find_spec("fishtail_twin.ros.recorder") is None:
+            raise InputError(
+                "--record needs the recorder node (fishtail_twin/ros/recorder.py), "
+                "which is not installed yet"
+            )
+
+    def _composed_args(self) -> list[str]:
+        from fishtail_twin.cli.node import NODES
+
+        files: list[str] = []
+        for name in TWIN_NODES:
+            for f in NODES[name][1]:
+                path = str(Path(self.cfg.directory) / f)
+                if path not in files:
+                    files.append(path)
+        args = ["--ros-args"]
+        for f in files:
+            args += ["--params-file", f]
+        args += ["-p", f"time_mode:={self.mode}"]
+        for name in TWIN_NODES:
+            args += self.node_args.get(name, [])
+        return args
+
+    def _start_composed(self) -> None:
+        from fishtail_twin.ros.dynamics_node import DynamicsNode
+        from fishtail_twin.ros.hydro_node import HydroNode
+        from fishtail_twin.ros.pump_node import PumpNode
+
+        ns = self.cfg.topics.namespace
+        makers = {
+            "pump": lambda: PumpNode(ns, context=self._ctx),
+            "dynamics": lambda: DynamicsNode(ns, context=self._ctx),
+            "hydro": lambda: HydroNode(self.cfg, ns, context=self._ctx),
+        }
+        for name in TWIN_NODES:
+            node = makers[name]()
+            self._inproc.append(node)
+            self._executor.add_node(node)
+            self.result.nodes[name] = NodeStatus(name=name, pid=os.getpid())
+
+    def _make_launcher_node(self) -> None:
+        from rclpy.node import Node
+
+        from fishtail_twin.ros import convert, topics
+
+        t = self.cfg.topics
+        node = Node("launcher", namespace=t.namespace, context=self._ctx)
+        self._node = node
+        self._executor.add_node(node)
+        self._run_pub = topics.publisher(node, t.run_until)
+
+        def on_js(msg: Any) -> None:
+            self._last_ns = max(self._last_ns, convert.time_to_ns(msg.header.stamp))
+
+        def on_wrench(msg: Any) -> None:
+            ns, f, _ = convert.wrench_arrays(msg)
+            self._thrust.append((ns, float(f[0])))
+
+        self._subs = [
+            topics.subscription(node, t.joint_states, on_js),
+            topics.subscription(node, t.hydro_wrench, on_wrench),
+        ]
+        specs = {s.name: s for s in self._topic_specs()}
+        for name in self.collect:
+            if name not in specs:
+                raise InputError(f"cannot collect unknown topic {name!r}")
+            store = self.result.messages.setdefault(name, [])
+            self._subs.append(
+                node.create_subscription(
+                    topics.message_class(specs[name]),
+                    name,
+                    store.append,
+                    topics.qos_profile(specs[name]),
+                    raw=True,
+                )
+            )
+
+    def _topic_specs(self) -> list[Any]:
+        import dataclasses
+
+        from fishtail_twin.config import TopicSpec
+
+        t = self.cfg.topics
+        return [
+            getattr(t, f.name) for f in dataclasses.fields(t) if f.type in (TopicSpec, "TopicSpec")
+        ]
+
+    def _wait_for_graph(self, deadline: float) -> None:
+        t = self.cfg.topics
+        ns = t.namespace
+        wanted_nodes = set(TWIN_NODES) | ({"recorder"} if self.record is not None else set())
+        handshake = [
+            t.pressure,
+            t.clock,
+            t.joint_states,
+            t.joint_accelerations,
+            t.hydro_joint_torques,
+            t.hydro_added_mass,
+        ]
+        missing = "nodes"
+        while time.monotonic() < deadline:
+            self._check_alive()
+            if not self.result.ok:
+                raise SimulationError(self.result.message)
+            if self._signal:
+                raise SimulationError("interrupted while waiting for the graph")
+            self._executor.spin_once(timeout_sec=0.05)
+            found = {n for n, space in self._node.get_node_names_and_namespaces() if space == ns}
+            lost = sorted(wanted_nodes - found)
+            if lost:
+                missing = f"nodes {lost}"
+                continue
+            bad = [
+                s.name
+                for s in handshake
+                if self._node.count_publishers(s.name) < 1
+                or self._node.count_subscribers(s.name) < 1
+            ]
+            if self._run_pub.get_subscription_count() < 1:
+                bad.append(t.run_until.name)
+            bad += [s.topic_name for s in self._subs if s.get_publisher_count() < 1]
+            if self.record is not None and self._node.count_subscribers(t.hydro_wrench.name) < 2:
+                bad.append(f"{t.hydro_wrench.name} (recorder)")
+            if not bad:
+                return
+            missing = f"topics {bad}"
+        raise SimulationError(
+            f"the twin's graph was not up after {self.startup_timeout_s:g} s: missing {missing}"
+        )
+
+    # ------------------------------------------------------------------ run
+    def run_until(
+        self, sim_time_s: float, on_progress: Callable[[float], None] | None = None
+    ) -> LaunchResult:
+        """Advance sim time to ``sim_time_s`` (supervising the nodes); returns the result.
+
+        ``on_progress(t)`` is called with the latest sim time each time it advances.
+        """
+        from std_msgs.msg import Float64
+
+        if not (math.isfinite(sim_time_s) and sim_time_s > 0):
+            raise InputError(f"--duration must be a finite time > 0 s, got {sim_time_s!r}")
+        dt_ns = int(round(self.cfg.chain.dt_s * 1e9))
+        target_ns = (int(round(sim_time_s * 1e9)) // dt_ns) * dt_ns
+        if not self._started:
+            self._started = True
+            self._t_run0 = time.monotonic()
+        self._run_pub.publish(Float64(data=target_ns * 1e-9))
+        last_seen, last_change = self._last_ns, time.monotonic()
+        while self.result.ok:
+            if self._signal:
+                self.result.interrupted = True
+                self.result.message = f"interrupted by signal {self._signal}"
+                break
+            self._check_alive()
+            if not self.result.ok:
+                break
+            self._spin_once()
+            if self._last_ns != last_seen:
+                last_seen, last_change = self._last_ns, time.monotonic()
+                if on_progress is not None:
+                    on_progress(self._last_ns * 1e-9)
+            elif time.monotonic() - last_change > self.stall_timeout_s:
+                self._fail(None, f"no sim-time progress for {self.stall_timeout_s:g} s")
+                break
+            if self._last_ns >= target_ns and self._thrust and self._thrust[-1][0] >= target_ns:
+                break
+        self._summarize()
+        return self.result
+
+    def _spin_once(self) -> None:
+        try:
+            self._executor.spin_once(timeout_sec=0.05)
+        except Exception as exc:  # a composed node's callback raised
+            if not self.composed:
+                raise
+            self._fail("composed", f"a node callback raised {type(exc).__name__}: {exc}")
+
+    def _check_alive(self) -> None:
+        for name, proc in self.procs.items():
+            code = proc.poll()
+            if code is not None and self.result.nodes[name].status == "running":
+                self.result.nodes[name].status = "died"
+                self.result.nodes[name].exit_code = code
+                self._fail(name, f"node '{name}' died (exit code {code})")
+                return
+
+    def _fail(self, name: str | None, message: str) -> None:
+        self.result.ok = False
+        self.result.failed_node = name
+        self.result.message = message
+        if self.echo:
+            print(f"fishtail-twin launch: {message}", file=sys.stderr)
+            if name in self.result.nodes and self.result.nodes[name].log:
+                lines = _tail(self.result.nodes[name].log)
+                print(f"--- last {len(lines)} log lines of {name} ---", file=sys.stderr)
+                sys.stderr.writelines(lines)
+        self.stop()
+
+    def _summarize(self) -> None:
+        r = self.result
+        r.wall_time_s = time.monotonic() - self._t_run0 if self._started else 0.0
+        r.sim_time_s = max(self._last_ns, 0) * 1e-9
+        dt_ns = int(round(self.cfg.chain.dt_s * 1e9))
+        r.steps = max(self._last_ns, 0) // dt_ns
+        r.real_time_factor = r.sim_time_s / r.wall_time_s if r.wall_time_s > 0 else 0.0
+        r.mean_thrust_N, r.mean_thrust_window_s = self._mean_thrust()
+
+    def _mean_thrust(self) -> tuple[float | None, list[float]]:
+        """Mean thrust over the whole pump cycles after the start-up ramp (or all samples)."""
+        if not self._thrust:
+            return None, []
+        pump = self.cfg.pump
+        period = 1.0 / pump.frequency_hz
+        t_end = self._thrust[-1][0] * 1e-9
+        t0 = math.ceil(pump.ramp_cycles) * period
+        cycles = math.floor((t_end - t0) / period + 1e-9)
+        if cycles < 1:
+            t0, t1 = 0.0, t_end
+        else:
+            t1 = t0 + cycles * period
+        sel = [f for ns, f in self._thrust if t0 - 1e-12 < ns * 1e-9 <= t1 + 1e-12]
+        if not sel:
+            sel = [f for _, f in self._thrust]
+        return sum(sel) / len(sel), [t0, t1]
+
+    def set_parameters(self, node: str, values: dict[str, Any], timeout_s: float = 10.0) -> Any:
+        """Set parameters of a twin node through its standard ``set_parameters`` service.
+
+        Args:
+            node: node name (``pump``, ...), in the twin's namespace.
+            values: parameter name -> value.
+            timeout_s: deadline for the service to answer.
+
+        Returns:
+            The list of ``rcl_interfaces/msg/SetParametersResult`` (``successful``,
+            ``reason``), one per parameter.
+        """
+        from rcl_interfaces.srv import SetParameters
+        from rclpy.parameter import Parameter
+
+        name = f"{self.cfg.topics.namespace}/{node}/set_parameters"
+        client = self._node.create_client(SetParameters, name)
+        try:
+            deadline = time.monotonic() + timeout_s
+            while not client.service_is_ready():
+                if time.monotonic() > deadline:
+                    raise SimulationError(f"service {name} not available")
+                self._executor.spin_once(timeout_sec=0.05)
+            req = SetParameters.Request(
+                parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in values.items()]
+            )
+            future = client.call_async(req)
+            while not future.done():
+                if time.monotonic() > deadline:
+                    raise SimulationError(f"service {name} did not answer in {timeout_s:g} s")
+                self._executor.spin_once(timeout_sec=0.05)
+            return future.result().results
+        finally:
+            self._node.destroy_client(client)
+
+    # ------------------------------------------------------------------ stop
+    def _install_signal_handlers(self) -> None:
+        import threading
+
+        if threading.current_thread() is not threading.main_thread():
+            return
+
+        def handler(signum: int, _frame: Any) -> None:
+            self._signal = signum
+
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            self._old_handlers[sig] = signal.signal(sig, handler)
+
+    def stop(self) -> LaunchResult:
+        """Stop every node (SIGINT, then SIGKILL), shut rclpy down; idempotent."""
+        for proc in self.procs.values():
+            if proc.poll() is None:
+                try:
+                    proc.send_signal(signal.SIGINT)
+                except ProcessLookupError:
+                    pass
+        deadline = time.monotonic() + self.stop_timeout_s
+        killed = False
+        for name, proc in self.procs.items():
+            st = self.result.nodes[name]
+            try:
+                code = proc.wait(timeout=max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                code = proc.wait()
+                killed = True
+                st.status = "killed"
+            if st.status == "running":
+                st.status = "stopped"
+            st.exit_code = code
+            if code is not None and code < 0 and code != -signal.SIGINT:
+                killed = True
+        if killed:
+            cleanup_fastdds_shm()
+        for node in self._inproc:
+            node.destroy_node()
+            self.result.nodes[type(node).__name__.removesuffix("Node").lower()].status = "stopped"
+        self._inproc = []
+        if self._node is not None:
+            self._node.destroy_node()
+            self._node = None
+        if self._ctx is not None:
+            import rclpy
+
+            rclpy.try_shutdown(context=self._ctx)
+            self._ctx = None
+        for sig, old in self._old_handlers.items():
+            signal.signal(sig, old)
+        self._old_handlers = {}
+        return self.result
+
+
+def launch_twin(
+    config_dir: str | os.PathLike | None = None,
+    duration_s: float = 5.0,
+    *,
+    mode: str = "lockstep",
+    composed: bool = False,
+    record: str | os.PathLike | None = None,
+    domain_id: int | None = None,
+    node_args: dict[str, Sequence[str]] | None = None,
+    collect: Sequence[str] = (),
+    on_progress: Callable[[float], None] | None = None,
+    **options: Any,
+) -> LaunchResult:
+    """Launch the twin, run ``duration_s`` of sim time, stop it and return the summary.
+
+    A node that dies gives ``result.ok = False`` with ``result.failed_node`` set (its last
+    log lines are printed on stderr); SIGINT/SIGTERM give ``result.interrupted``. See
+    :class:`TwinLaunch` for the arguments (``options`` are passed on to it).
+    """
+    with TwinLaunch(
+        config_dir,
+        mode=mode,
+        composed=composed,
+        record=record,
+        domain_id=domain_id,
+        node_args=node_args,
+        collect=collect,
+        **options,
+    ) as twin:
+        try:
+            twin.start()
+        except SimulationError as exc:
+            twin.result.ok = False
+            twin.result.message = str(exc)
+            if twin.result.failed_node is None:
+                twin.stop()
+            return twin.result
+        if twin.result.ok:
+            twin.run_until(duration_s, on_progress)
+        twin.stop()
+        return twin.result

@@ -1,0 +1,171 @@
+"""Node parameters driven by the config dataclasses of :mod:`fishtail_twin.config`.
+
+:class:`ConfigParameters` declares one ROS parameter per dataclass field (nested dataclasses
+become dotted names, as in the params files), reads the values given with
+``--ros-args --params-file`` (the YAML files in ``msgs_config/`` are the only defaults) and
+validates them through the dataclass, so a node refuses a bad value at start-up with the
+same one-line :class:`~fishtail_twin.errors.ConfigError` text as ``load_config``. For a
+mutable section, a change made at run time through the parameter services is validated the
+same way in an ``on_set_parameters`` callback and refused with that text as the reason; an
+accepted change is passed to ``on_change`` after it is set.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import typing
+from collections.abc import Callable, Iterator
+from typing import Any, Generic, TypeVar
+
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.exceptions import InvalidParameterTypeException, ParameterUninitializedException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from fishtail_twin.config import from_params
+from fishtail_twin.errors import ConfigError
+
+__all__ = ["ConfigParameters", "parameter_type"]
+
+C = TypeVar("C")
+
+_SCALAR_TYPES = {
+    float: Parameter.Type.DOUBLE,
+    int: Parameter.Type.INTEGER,
+    str: Parameter.Type.STRING,
+    bool: Parameter.Type.BOOL,
+}
+_ARRAY_TYPES = {
+    float: Parameter.Type.DOUBLE_ARRAY,
+    int: Parameter.Type.INTEGER_ARRAY,
+    str: Parameter.Type.STRING_ARRAY,
+    bool: Parameter.Type.BOOL_ARRAY,
+}
+
+
+def parameter_type(annotation: Any) -> Parameter.Type:
+    """The ROS parameter type of a config field annotation (scalars and tuples of them)."""
+    if typing.get_origin(annotation) is tuple:
+        return _ARRAY_TYPES[typing.get_args(annotation)[0]]
+    return _SCALAR_TYPES[annotation]
+
+
+def _leaves(cls: type, prefix: str = "") -> Iterator[tuple[str, Any, dataclasses.Field]]:
+    """``(dotted_name, annotation, field)`` of every scalar/array field, nested first-level."""
+    hints = typing.get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        if not f.init or f.name == "directory":
+            continue
+        tp = hints[f.name]
+        if dataclasses.is_dataclass(tp):
+            yield from _leaves(tp, f"{prefix}{f.name}.")
+        else:
+            yield f"{prefix}{f.name}", tp, f
+
+
+def _nest(flat: dict[str, Any]) -> dict[str, Any]:
+    """``{"a.b": 1}`` -> ``{"a": {"b": 1}}``."""
+    out: dict[str, Any] = {}
+    for name, value in flat.items():
+        *parents, leaf = name.split(".")
+        d = out
+        for p in parents:
+            d = d.setdefault(p, {})
+        d[leaf] = value
+    return out
+
+
+def _plain(value: Any) -> Any:
+    """Parameter value as a plain Python value (arrays -> lists)."""
+    if isinstance(value, (str, bytes)) or value is None:
+        return value
+    try:
+        return list(value)
+    except TypeError:
+        return value
+
+
+class ConfigParameters(Generic[C]):
+    """The parameters of one config section on a node.
+
+    Args:
+        node: the node to declare them on.
+        cls: the config dataclass (e.g. :class:`~fishtail_twin.config.PumpConfig`).
+        mutable: whether the values may change at run time (else they are read-only).
+        on_change: called as ``on_change(new_config, changes)`` after an accepted change,
+            with ``changes`` the changed top-level field names and new values.
+
+    Raises:
+        ConfigError: at construction, if a parameter is missing or has a bad value.
+    """
+
+    def __init__(
+        self,
+        node: Node,
+        cls: type[C],
+        *,
+        mutable: bool = False,
+        on_change: Callable[[C, dict[str, Any]], None] | None = None,
+    ):
+        self._node = node
+        self._cls = cls
+        self._on_change = on_change
+        self._names: dict[str, Any] = {}
+        for name, tp, f in _leaves(cls):
+            unit = f.metadata.get("unit", "")
+            doc = f.metadata.get("doc", "")
+            descriptor = ParameterDescriptor(
+                description=f"{doc} [{unit}]" if unit else doc,
+                read_only=not mutable,
+            )
+            try:
+                node.declare_parameter(name, parameter_type(tp), descriptor)
+            except InvalidParameterTypeException:
+                kind = parameter_type(tp).name.lower().replace("_", " ")
+                raise ConfigError(
+                    f"expected a {kind} value (write floats with a decimal point)", key=name
+                ) from None
+            self._names[name] = tp
+        self.config: C = self._build({})
+        if mutable:
+            node.add_on_set_parameters_callback(self._validate)
+            node.add_post_set_parameters_callback(self._apply)
+
+    def _values(self) -> dict[str, Any]:
+        values = {}
+        for name in self._names:
+            try:
+                values[name] = _plain(self._node.get_parameter(name).value)
+            except ParameterUninitializedException:
+                raise ConfigError(
+                    "missing parameter; start the node with --ros-args --params-file FILE",
+                    key=name,
+                ) from None
+        return values
+
+    def _build(self, changes: dict[str, Any]) -> C:
+        values = self._values()
+        values.update(changes)
+        return from_params(self._cls, _nest(values))
+
+    def _own(self, params: list[Parameter]) -> dict[str, Any]:
+        return {p.name: _plain(p.value) for p in params if p.name in self._names}
+
+    def _validate(self, params: list[Parameter]) -> SetParametersResult:
+        changes = self._own(params)
+        if not changes:
+            return SetParametersResult(successful=True)
+        try:
+            self._build(changes)
+        except ConfigError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        return SetParametersResult(successful=True)
+
+    def _apply(self, params: list[Parameter]) -> None:
+        changes = self._own(params)
+        if not changes:
+            return
+        self.config = self._build({})
+        top = {name.split(".")[0] for name in changes}
+        if self._on_change is not None:
+            self._on_change(self.config, {k: getattr(self.config, k) for k in sorted(top)})

@@ -1,0 +1,65 @@
+"""``/fishtail/pump``: the pump pressure generator as a ROS node (thin adapter).
+
+Publishes the pump pressure (``topics.pressure``, FluidPressure, Pa) once for every
+``/clock`` message it receives, evaluated by :class:`~fishtail_twin.core.pump.Pump` at that
+sim time and stamped with it: in lockstep the dynamics node publishes t_{k+1} on /clock and
+waits for p_{k+1} (see :mod:`fishtail_twin.ros.dynamics_node`). The time passed to the core
+is ``stamp_ns * 1e-9``, the expression the offline twin uses, so both get the same numbers.
+
+In ``mode: direct`` the pump follows ``topics.pressure_command``. Every field of
+``pump.yaml`` is a parameter that may be changed at run time through the parameter
+services (phase-continuous, :meth:`Pump.set_parameters`); a bad value is refused with the
+config error as the reason.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from rclpy.node import Node
+
+from fishtail_twin.config import PumpConfig, TopicsConfig, TwinConfig, load_config
+from fishtail_twin.core.pump import Pump
+from fishtail_twin.ros import convert, topics
+from fishtail_twin.ros.params import ConfigParameters
+from fishtail_twin.ros.spin import run_node
+
+__all__ = ["PumpNode", "main"]
+
+
+class PumpNode(Node):
+    """Pump node; ``namespace`` is ``topics.yaml``'s (``/fishtail``)."""
+
+    def __init__(self, namespace: str = "/fishtail", **kwargs: Any):
+        super().__init__("pump", namespace=namespace, **kwargs)
+        self.topics = ConfigParameters(self, TopicsConfig).config
+        self.params = ConfigParameters(self, PumpConfig, mutable=True, on_change=self._changed)
+        self.pump = Pump(self.params.config)
+        self._last_ns = -1
+        self._pub = topics.publisher(self, self.topics.pressure)
+        topics.subscription(self, self.topics.clock, self._on_clock)
+        topics.subscription(self, self.topics.pressure_command, self._on_command)
+
+    def _changed(self, cfg: PumpConfig, changes: dict[str, Any]) -> None:
+        self.pump.set_parameters(**changes)
+        self.get_logger().info(f"pump parameters changed: {changes}")
+
+    def _on_clock(self, msg: Any) -> None:
+        ns = convert.time_to_ns(msg.clock)
+        if ns <= self._last_ns:  # a replayed (transient_local) or repeated tick
+            return
+        self._last_ns = ns
+        p = self.pump.advance_to(ns * 1e-9)
+        self._pub.publish(convert.pressure_msg(ns, p))
+
+    def _on_command(self, msg: Any) -> None:
+        _, p = convert.pressure_from_msg(msg)
+        if not self.pump.command(p):
+            self.get_logger().warning(f"rejected a non-finite pressure command {p!r}")
+
+
+def main(args: Sequence[str] | None = None, cfg: TwinConfig | None = None) -> int:
+    """Run the pump node (``args``: ROS arguments, e.g. ``--ros-args --params-file F``)."""
+    namespace = (cfg or load_config()).topics.namespace
+    return run_node(lambda: PumpNode(namespace), args)

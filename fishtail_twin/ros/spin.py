@@ -1,0 +1,37 @@
+"""The Jazzy main-loop idiom shared by every node's ``main``.
+
+``rclpy.init()`` returns None in Jazzy (no context manager); a SingleThreadedExecutor is
+used because the multi-threaded one was ~10x slower in ping-pong here (REFERENCE.md §5).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+
+__all__ = ["run_node"]
+
+
+def run_node(make: Callable[[], Node], args: Sequence[str] | None = None) -> int:
+    """Init rclpy with ``args`` (``--ros-args ...``), build the node, spin until shutdown.
+
+    A :class:`~fishtail_twin.errors.FishtailError` raised while building the node (bad
+    parameter) propagates after shutdown, so the CLI prints it as one line (exit 2).
+    """
+    rclpy.init(args=list(args) if args is not None else None)
+    node = None
+    try:
+        node = make()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

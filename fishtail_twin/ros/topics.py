@@ -1,0 +1,51 @@
+"""Publishers and subscriptions made from the :class:`~fishtail_twin.config.TopicSpec`
+entries of ``topics.yaml`` (name, ``pkg/msg/Type`` and QoS), so no node hard-codes any."""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from typing import Any
+
+from rclpy.node import Node
+from rclpy.publisher import Publisher
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.subscription import Subscription
+
+from fishtail_twin.config import TopicSpec
+
+__all__ = ["message_class", "qos_profile", "publisher", "subscription"]
+
+
+def message_class(spec: TopicSpec) -> type:
+    """The Python message class of ``spec.type`` (e.g. ``sensor_msgs/msg/JointState``)."""
+    pkg, kind, name = spec.type.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+def qos_profile(spec: TopicSpec) -> QoSProfile:
+    """Keep-last QoS with the spec's depth, reliability and durability."""
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST,
+        depth=spec.depth,
+        reliability=ReliabilityPolicy.RELIABLE
+        if spec.reliability == "reliable"
+        else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL
+        if spec.durability == "transient_local"
+        else DurabilityPolicy.VOLATILE,
+    )
+
+
+def publisher(node: Node, spec: TopicSpec, name: str | None = None) -> Publisher:
+    """A publisher for ``spec`` (``name`` overrides the topic name, e.g. per-link topics)."""
+    return node.create_publisher(message_class(spec), name or spec.name, qos_profile(spec))
+
+
+def subscription(
+    node: Node, spec: TopicSpec, callback: Callable[[Any], None], name: str | None = None
+) -> Subscription:
+    """A subscription for ``spec`` calling ``callback(msg)``."""
+    return node.create_subscription(
+        message_class(spec), name or spec.name, callback, qos_profile(spec)
+    )
