@@ -1,0 +1,417 @@
+"""Numba kernels of the panel method: influences of constant-strength quadrilateral panels.
+
+Everything is float64, SI, in one Cartesian frame (the fish body frame in the twin). Panels
+are stored as
+
+* ``corners`` (Np, 4, 3): the four corner points, m, ordered counter-clockwise seen from the
+  side the unit normal points to (right-hand rule). A triangle repeats one corner.
+* ``pdata`` (Np, 8): per-panel data from :func:`panel_data`:
+  centroid (0:3, m), unit normal (3:6), area (6, m^2), diameter (7, m; longest diagonal).
+
+Sign conventions (Katz & Plotkin, *Low-Speed Aerodynamics*, 2nd ed., §10.4):
+
+* Unit constant source on panel S: phi = -1/(4 pi) * integral_S dS / |P - Q|
+  (K&P Eq. 10.89). Its normal-velocity jump across the panel is +1 (outward flux).
+* Unit constant doublet: phi = -1/(4 pi) * integral_S n.(P - Q) / |P - Q|^3 dS
+  = -Omega_n / (4 pi) (K&P Eq. 10.103), with Omega_n the solid angle of the panel seen from
+  P, positive on the +n side. The limits on the panel are phi(0+) = -1/2, phi(0-) = +1/2
+  (K&P Eq. 10.105 and §12.5: the self-influence at an interior collocation point is +1/2).
+  The potential jump across the panel is phi(+n) - phi(-n) = -mu.
+* A doublet panel of strength mu equals a vortex ring of circulation Gamma = +mu along the
+  corner order (K&P §10.4.3: "a constant-strength doublet panel is equivalent to a vortex
+  ring"; the sign follows from our doublet sign and is checked in the tests).
+
+Exact formulas: the source potential of a flat polygon (K&P Eqs. 10.89-10.95, written with
+the edge normal instead of the slopes m_ij so that no edge is special),
+
+    integral dS/r = sum_edges h_e ln[(r_a + r_b + d_e)/(r_a + r_b - d_e)] - z Omega_n,
+
+with h_e = nu_e . (a - P) the distance of P's projection to edge e (positive inside), nu_e
+the outward in-plane edge normal, z = n . (P - centroid); and the solid angle of each
+triangle of the quad (0,1,2), (0,2,3) by Van Oosterom & Strackee (IEEE Trans. Biomed. Eng.
+30 (1983) 125), which is the closed form of the arctangent sums of K&P Eq. 10.105 and
+depends only on the panel's boundary (so a closed mesh is exactly watertight). The velocity
+of the source panel (K&P Eqs. 10.90-10.92) is grad phi = [sum_e nu_e L_e + Omega_n n] / 4pi.
+Beyond ``far_ratio`` x the panel diameter, the point source -A/(4 pi r) and point doublet
+-A n.r/(4 pi r^3) are used (K&P Eqs. 10.96-10.97 and 10.106).
+
+Vortex segments use the Biot-Savart law of K&P Eq. 10.115 desingularized with a
+Vatistas n = 2 core of radius r_c (Vatistas, Kozel & Mih, Exp. Fluids 11 (1991) 73):
+the swirl 1/h becomes h / sqrt(r_c^4 + h^4), i.e.
+
+    v = Gamma/(4 pi) (r1 x r2) [r0.(r1/|r1| - r2/|r2|)] / sqrt(|r1 x r2|^4 + (|r0| r_c)^4).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+__all__ = [
+    "panel_data",
+    "influence_matrices",
+    "doublet_matrix",
+    "doublet_potential",
+    "source_velocity",
+    "doublet_velocity",
+    "surface_gradient",
+]
+
+_FOUR_PI = 4.0 * math.pi
+_TINY = 1e-300
+
+
+@njit(cache=True)
+def _cross(a0, a1, a2, b0, b1, b2):
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+
+
+@njit(cache=True)
+def panel_data(corners: np.ndarray, out: np.ndarray) -> None:
+    """Centroid, unit normal, area and diameter of each panel.
+
+    Args:
+        corners: (Np, 4, 3) corner points, m.
+        out: (Np, 8) filled with centroid (m), unit normal (from the diagonals' cross product,
+            (c2 - c0) x (c3 - c1)), area (m^2; the two triangles (0,1,2), (0,2,3)) and
+            diameter (m; longest diagonal). A zero-area panel gets normal 0 and area 0.
+    """
+    for j in range(corners.shape[0]):
+        c = corners[j]
+        d1x, d1y, d1z = c[2, 0] - c[0, 0], c[2, 1] - c[0, 1], c[2, 2] - c[0, 2]
+        d2x, d2y, d2z = c[3, 0] - c[1, 0], c[3, 1] - c[1, 1], c[3, 2] - c[1, 2]
+        nx, ny, nz = _cross(d1x, d1y, d1z, d2x, d2y, d2z)
+        nn = math.sqrt(nx * nx + ny * ny + nz * nz)
+        # triangle areas and centroids
+        ax, ay, az = c[1, 0] - c[0, 0], c[1, 1] - c[0, 1], c[1, 2] - c[0, 2]
+        t1x, t1y, t1z = _cross(ax, ay, az, d1x, d1y, d1z)
+        bx, by, bz = c[3, 0] - c[0, 0], c[3, 1] - c[0, 1], c[3, 2] - c[0, 2]
+        t2x, t2y, t2z = _cross(d1x, d1y, d1z, bx, by, bz)
+        a1 = 0.5 * math.sqrt(t1x * t1x + t1y * t1y + t1z * t1z)
+        a2 = 0.5 * math.sqrt(t2x * t2x + t2y * t2y + t2z * t2z)
+        area = a1 + a2
+        for k in range(3):
+            g1 = (c[0, k] + c[1, k] + c[2, k]) / 3.0
+            g2 = (c[0, k] + c[2, k] + c[3, k]) / 3.0
+            if area > 0.0:
+                out[j, k] = (a1 * g1 + a2 * g2) / area
+            else:
+                out[j, k] = 0.25 * (c[0, k] + c[1, k] + c[2, k] + c[3, k])
+        if nn > 0.0 and area > 0.0:
+            out[j, 3], out[j, 4], out[j, 5] = nx / nn, ny / nn, nz / nn
+        else:
+            out[j, 3], out[j, 4], out[j, 5] = 0.0, 0.0, 0.0
+            area = 0.0
+        out[j, 6] = area
+        out[j, 7] = max(
+            math.sqrt(d1x * d1x + d1y * d1y + d1z * d1z),
+            math.sqrt(d2x * d2x + d2y * d2y + d2z * d2z),
+        )
+
+
+@njit(cache=True)
+def _tri_solid_angle(px, py, pz, c, i0, i1, i2):
+    """Signed solid angle of triangle (c[i0], c[i1], c[i2]) from P, > 0 on its +n side."""
+    r1x, r1y, r1z = c[i0, 0] - px, c[i0, 1] - py, c[i0, 2] - pz
+    r2x, r2y, r2z = c[i1, 0] - px, c[i1, 1] - py, c[i1, 2] - pz
+    r3x, r3y, r3z = c[i2, 0] - px, c[i2, 1] - py, c[i2, 2] - pz
+    l1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+    l2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+    l3 = math.sqrt(r3x * r3x + r3y * r3y + r3z * r3z)
+    cx, cy, cz = _cross(r2x, r2y, r2z, r3x, r3y, r3z)
+    num = r1x * cx + r1y * cy + r1z * cz
+    den = (
+        l1 * l2 * l3
+        + (r1x * r2x + r1y * r2y + r1z * r2z) * l3
+        + (r1x * r3x + r1y * r3y + r1z * r3z) * l2
+        + (r2x * r3x + r2y * r3y + r2z * r3z) * l1
+    )
+    if num == 0.0 and den <= 0.0:
+        return 0.0  # P on the triangle's plane and boundary/degenerate triangle
+    return -2.0 * math.atan2(num, den)
+
+
+@njit(cache=True)
+def _solid_angle(px, py, pz, c):
+    return _tri_solid_angle(px, py, pz, c, 0, 1, 2) + _tri_solid_angle(px, py, pz, c, 0, 2, 3)
+
+
+@njit(cache=True)
+def _source_integral(px, py, pz, c, pd, omega, core2):
+    """Return (I, gx, gy, gz): I = integral dS/r and grad_P(-I) = sum nu L + Omega n.
+
+    ``core2`` (m^2) regularizes the edge logarithm for velocities at points on an edge.
+    """
+    nx, ny, nz = pd[3], pd[4], pd[5]
+    z = nx * (px - pd[0]) + ny * (py - pd[1]) + nz * (pz - pd[2])
+    s = 0.0
+    gx, gy, gz = omega * nx, omega * ny, omega * nz
+    for e in range(4):
+        e2 = (e + 1) % 4
+        abx, aby, abz = c[e2, 0] - c[e, 0], c[e2, 1] - c[e, 1], c[e2, 2] - c[e, 2]
+        d = math.sqrt(abx * abx + aby * aby + abz * abz)
+        if d <= 1e-14 * pd[7]:
+            continue
+        vx, vy, vz = _cross(abx, aby, abz, nx, ny, nz)
+        vx, vy, vz = vx / d, vy / d, vz / d
+        h = vx * (c[e, 0] - px) + vy * (c[e, 1] - py) + vz * (c[e, 2] - pz)
+        ra = math.sqrt((px - c[e, 0]) ** 2 + (py - c[e, 1]) ** 2 + (pz - c[e, 2]) ** 2)
+        rb = math.sqrt((px - c[e2, 0]) ** 2 + (py - c[e2, 1]) ** 2 + (pz - c[e2, 2]) ** 2)
+        den = ra + rb - d
+        den = den + 1e-12 * d + core2 / d
+        lg = math.log((ra + rb + d) / den)
+        s += h * lg
+        gx += vx * lg
+        gy += vy * lg
+        gz += vz * lg
+    return s - z * omega, gx, gy, gz
+
+
+@njit(cache=True, parallel=True)
+def influence_matrices(
+    corners: np.ndarray,
+    pdata: np.ndarray,
+    points: np.ndarray,
+    self_panels: bool,
+    far_ratio: float,
+    out_src: np.ndarray,
+    out_dbl: np.ndarray,
+) -> None:
+    """Potential of unit source and unit doublet panels at points.
+
+    Args:
+        corners: (Np, 4, 3) panel corners, m.
+        pdata: (Np, 8) from :func:`panel_data`.
+        points: (M, 3) field points, m.
+        self_panels: points[i] is panel i's collocation point (centroid), approached from
+            inside (K&P §12.5): the doublet self-influence is then +1/2.
+        far_ratio: point approximations beyond far_ratio x panel diameter.
+        out_src: (M, Np) potential per unit source strength, m.
+        out_dbl: (M, Np) potential per unit doublet strength, 1.
+    """
+    for i in prange(points.shape[0]):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        for j in range(corners.shape[0]):
+            pd = pdata[j]
+            dx, dy, dz = px - pd[0], py - pd[1], pz - pd[2]
+            r = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if r > far_ratio * pd[7]:
+                out_src[i, j] = -pd[6] / (_FOUR_PI * r)
+                out_dbl[i, j] = -pd[6] * (pd[3] * dx + pd[4] * dy + pd[5] * dz) / (_FOUR_PI * r**3)
+                continue
+            if self_panels and i == j:
+                integral, _, _, _ = _source_integral(px, py, pz, corners[j], pd, 0.0, 0.0)
+                out_src[i, j] = -integral / _FOUR_PI
+                out_dbl[i, j] = 0.5
+                continue
+            omega = _solid_angle(px, py, pz, corners[j])
+            integral, _, _, _ = _source_integral(px, py, pz, corners[j], pd, omega, 0.0)
+            out_src[i, j] = -integral / _FOUR_PI
+            out_dbl[i, j] = -omega / _FOUR_PI
+
+
+@njit(cache=True, parallel=True)
+def doublet_matrix(
+    corners: np.ndarray, pdata: np.ndarray, points: np.ndarray, far_ratio: float, out: np.ndarray
+) -> None:
+    """Potential (M, Np) at points (M, 3) of unit doublet panels (no self terms)."""
+    for i in prange(points.shape[0]):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        for j in range(corners.shape[0]):
+            pd = pdata[j]
+            dx, dy, dz = px - pd[0], py - pd[1], pz - pd[2]
+            r = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if pd[6] == 0.0:
+                out[i, j] = 0.0
+            elif r > far_ratio * pd[7]:
+                out[i, j] = -pd[6] * (pd[3] * dx + pd[4] * dy + pd[5] * dz) / (_FOUR_PI * r**3)
+            else:
+                out[i, j] = -_solid_angle(px, py, pz, corners[j]) / _FOUR_PI
+
+
+@njit(cache=True, parallel=True)
+def doublet_potential(
+    corners: np.ndarray,
+    pdata: np.ndarray,
+    mu: np.ndarray,
+    points: np.ndarray,
+    far_ratio: float,
+    out: np.ndarray,
+) -> None:
+    """Potential (M,) at points (M, 3) of doublet panels of strengths mu (Np,), m^2/s."""
+    for i in prange(points.shape[0]):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        acc = 0.0
+        for j in range(corners.shape[0]):
+            pd = pdata[j]
+            if pd[6] == 0.0 or mu[j] == 0.0:
+                continue
+            dx, dy, dz = px - pd[0], py - pd[1], pz - pd[2]
+            r = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if r > far_ratio * pd[7]:
+                acc -= mu[j] * pd[6] * (pd[3] * dx + pd[4] * dy + pd[5] * dz) / (_FOUR_PI * r**3)
+            else:
+                acc -= mu[j] * _solid_angle(px, py, pz, corners[j]) / _FOUR_PI
+        out[i] = acc
+
+
+@njit(cache=True, parallel=True)
+def source_velocity(
+    corners: np.ndarray,
+    pdata: np.ndarray,
+    sigma: np.ndarray,
+    core: float,
+    points: np.ndarray,
+    far_ratio: float,
+    out: np.ndarray,
+) -> None:
+    """Velocity (M, 3), m/s, at points (M, 3) of source panels of strengths sigma (Np,), m/s.
+
+    ``core`` (m) regularizes the logarithmic edge singularity (points on a panel edge,
+    e.g. the trailing edge); 0 gives the exact K&P Eqs. 10.90-10.92.
+    """
+    core2 = core * core
+    for i in prange(points.shape[0]):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        ux, uy, uz = 0.0, 0.0, 0.0
+        for j in range(corners.shape[0]):
+            pd = pdata[j]
+            if pd[6] == 0.0 or sigma[j] == 0.0:
+                continue
+            dx, dy, dz = px - pd[0], py - pd[1], pz - pd[2]
+            r = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if r > far_ratio * pd[7]:
+                f = sigma[j] * pd[6] / (_FOUR_PI * r**3)
+                ux += f * dx
+                uy += f * dy
+                uz += f * dz
+                continue
+            omega = _solid_angle(px, py, pz, corners[j])
+            _, gx, gy, gz = _source_integral(px, py, pz, corners[j], pd, omega, core2)
+            f = sigma[j] / _FOUR_PI
+            ux += f * gx
+            uy += f * gy
+            uz += f * gz
+        out[i, 0], out[i, 1], out[i, 2] = ux, uy, uz
+
+
+@njit(cache=True, parallel=True)
+def doublet_velocity(
+    corners: np.ndarray,
+    pdata: np.ndarray,
+    mu: np.ndarray,
+    core: np.ndarray,
+    points: np.ndarray,
+    far_ratio: float,
+    out: np.ndarray,
+) -> None:
+    """Velocity (M, 3), m/s, at points (M, 3) of doublet panels (vortex rings).
+
+    Args:
+        corners, pdata: the panels (see module docstring).
+        mu: (Np,) doublet strengths, m^2/s (ring circulation +mu along the corner order).
+        core: (Np,) Vatistas core radius of each ring, m (0 = singular Biot-Savart).
+        points: (M, 3), m.
+        far_ratio: point-doublet velocity beyond far_ratio x diameter (K&P Eq. 10.107:
+            grad of -A mu n.r / (4 pi r^3)).
+        out: (M, 3) filled, m/s.
+    """
+    for i in prange(points.shape[0]):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        ux, uy, uz = 0.0, 0.0, 0.0
+        for j in range(corners.shape[0]):
+            pd = pdata[j]
+            if mu[j] == 0.0:
+                continue
+            c = corners[j]
+            dx, dy, dz = px - pd[0], py - pd[1], pz - pd[2]
+            r = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if pd[6] > 0.0 and r > far_ratio * pd[7] and r > 3.0 * core[j]:
+                ndr = pd[3] * dx + pd[4] * dy + pd[5] * dz
+                f = -mu[j] * pd[6] / _FOUR_PI
+                r3 = r**3
+                r5 = r3 * r * r
+                ux += f * (pd[3] / r3 - 3.0 * ndr * dx / r5)
+                uy += f * (pd[4] / r3 - 3.0 * ndr * dy / r5)
+                uz += f * (pd[5] / r3 - 3.0 * ndr * dz / r5)
+                continue
+            gam = mu[j] / _FOUR_PI
+            rc = core[j]
+            for e in range(4):
+                e2 = (e + 1) % 4
+                r0x, r0y, r0z = c[e2, 0] - c[e, 0], c[e2, 1] - c[e, 1], c[e2, 2] - c[e, 2]
+                l0sq = r0x * r0x + r0y * r0y + r0z * r0z
+                if l0sq == 0.0:
+                    continue
+                r1x, r1y, r1z = px - c[e, 0], py - c[e, 1], pz - c[e, 2]
+                r2x, r2y, r2z = px - c[e2, 0], py - c[e2, 1], pz - c[e2, 2]
+                l1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+                l2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+                if l1 < 1e-14 or l2 < 1e-14:
+                    continue
+                cx, cy, cz = _cross(r1x, r1y, r1z, r2x, r2y, r2z)
+                csq = cx * cx + cy * cy + cz * cz
+                den = math.sqrt(csq * csq + (l0sq * rc * rc) ** 2)
+                if den < 1e-30 * l0sq * l0sq:
+                    continue
+                dot = r0x * (r1x / l1 - r2x / l2) + r0y * (r1y / l1 - r2y / l2)
+                dot += r0z * (r1z / l1 - r2z / l2)
+                f = gam * dot / den
+                ux += f * cx
+                uy += f * cy
+                uz += f * cz
+        out[i, 0], out[i, 1], out[i, 2] = ux, uy, uz
+
+
+@njit(cache=True)
+def surface_gradient(
+    pdata: np.ndarray, values: np.ndarray, nbr: np.ndarray, out: np.ndarray
+) -> None:
+    """Tangential surface gradient of a per-panel field by least squares over neighbours.
+
+    For panel i, g minimizes sum_k (f_k - f_i - g.t_k)^2 with t_k the neighbour centroid
+    offset projected on panel i's tangent plane, and g.n = 0 (the discrete form of K&P
+    Eq. 12.37's tangential derivatives for an unstructured mesh).
+
+    Args:
+        pdata: (Np, 8) panel data.
+        values: (Np,) field (e.g. doublet strength mu, m^2/s).
+        nbr: (Np, K) int64 neighbour panel indices, -1 for none (trailing-edge edges are
+            not neighbours).
+        out: (Np, 3) gradient, field units per m.
+    """
+    a = np.empty((3, 3))
+    b = np.empty(3)
+    for i in range(pdata.shape[0]):
+        nx, ny, nz = pdata[i, 3], pdata[i, 4], pdata[i, 5]
+        a[0, 0], a[0, 1], a[0, 2] = nx * nx, nx * ny, nx * nz
+        a[1, 0], a[1, 1], a[1, 2] = ny * nx, ny * ny, ny * nz
+        a[2, 0], a[2, 1], a[2, 2] = nz * nx, nz * ny, nz * nz
+        b[:] = 0.0
+        for kk in range(nbr.shape[1]):
+            k = nbr[i, kk]
+            if k < 0:
+                continue
+            tx = pdata[k, 0] - pdata[i, 0]
+            ty = pdata[k, 1] - pdata[i, 1]
+            tz = pdata[k, 2] - pdata[i, 2]
+            tn = tx * nx + ty * ny + tz * nz
+            tx, ty, tz = tx - tn * nx, ty - tn * ny, tz - tn * nz
+            w = 1.0 / max(tx * tx + ty * ty + tz * tz, _TINY)
+            df = values[k] - values[i]
+            a[0, 0] += w * tx * tx
+            a[0, 1] += w * tx * ty
+            a[0, 2] += w * tx * tz
+            a[1, 0] += w * ty * tx
+            a[1, 1] += w * ty * ty
+            a[1, 2] += w * ty * tz
+            a[2, 0] += w * tz * tx
+            a[2, 1] += w * tz * ty
+            a[2, 2] += w * tz * tz
+            b[0] += w * tx * df
+            b[1] += w * ty * df
+            b[2] += w * tz * df
+        g = np.linalg.solve(a, b)
+        out[i, 0], out[i, 1], out[i, 2] = g[0], g[1], g[2]

@@ -1,0 +1,162 @@
+"""The panel method on the fish: :class:`FishHydro`, a :class:`~.loads.HydroModel`.
+
+API (used by the coupled twin, the ROS hydro node and the plots)::
+
+    water = FishHydro(robot, hydro)          # RobotConfig, HydroConfig; density="default"|"fine"
+    loads = water.step(kin)                   # LinkKinematics at t -> HydroLoads at t
+    water.added_mass()                        # (N, N) M_a of the last step, kg*m^2
+    water.panel_vertices()                    # (Np, 4, 3) body panel corners now, m
+    water.wake_vertices()                     # (Nw, 4, 3) wake panel corners, m
+    water.wake_strengths()                    # (Nw,) wake doublet strengths, m^2/s
+    water.result                              # last HydroResult (pressures, strengths, ...)
+
+``step`` advances the wake from the previous call's time to ``kin.t`` (which must increase;
+calling it again with the *same* t re-solves that step from the state before it, so a
+caller may retry a step). The object holds only plain arrays and deep-copies cheaply
+(the strong coupling copies it per sub-iteration).
+
+Loads (body frame, SI; see :class:`~.loads.HydroLoads`): panel forces f_P = -(p - p_inf) n A
+from the unsteady Bernoulli pressure (:mod:`.solver`); ``joint_torques`` Q_j =
+sum_P J_j(P) . f_P = sum over panels outboard of joint j of z . ((r_P - r_j) x f_P) (J the
+panel's mean corner Jacobian, which is exactly z x (r_P - r_j) on rigid panels and half of
+it for the blended joint rings, see :mod:`.geometry`); ``link_forces``/``link_moments``
+(about each link's joint; the fin counts with the last link); ``force``/``moment`` over the
+whole fish incl. the fixed fore body (moment about the origin, joint 1); ``power`` =
+-sum_P f_P . V_P, the rate of work of the fish on the water. ``joint_torques`` is the full
+load: its added-mass part, -M_a qdd, enters through dmu/dt (backward difference).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fishtail_twin.config import HydroConfig, RobotConfig
+from fishtail_twin.core.hydro.geometry import FishMeshKinematics, fish_mesh
+from fishtail_twin.core.hydro.loads import HydroLoads
+from fishtail_twin.core.hydro.solver import (
+    HydroResult,
+    PanelSolver,
+    StepInput,
+    WakeState,
+    wake_corners,
+)
+from fishtail_twin.core.kinematics import LinkKinematics
+from fishtail_twin.errors import HydroError
+
+__all__ = ["FishHydro", "check_kinematics", "loads_from_result"]
+
+_KIN_FIELDS = ("q", "qd", "qdd", "joint_xy", "joint_vel", "angle", "omega")
+
+
+def check_kinematics(kin: LinkKinematics, n_links: int) -> None:
+    """Raise HydroError naming the first non-finite or mis-shaped kinematic input."""
+    if not np.isfinite(kin.t):
+        raise HydroError(f"kinematics: time t is not finite ({kin.t!r})")
+    for name in _KIN_FIELDS:
+        value = np.asarray(getattr(kin, name), dtype=float)
+        if value.shape[0] != n_links:
+            raise HydroError(f"kinematics: {name} has {value.shape[0]} links, expected {n_links}")
+        bad = ~np.isfinite(value)
+        if bad.any():
+            idx = np.argwhere(bad)[0].tolist()
+            raise HydroError(f"kinematics: non-finite {name}{idx} at t = {kin.t}")
+
+
+def loads_from_result(
+    res: HydroResult, kin: LinkKinematics, panel_link: np.ndarray, added_mass: np.ndarray
+) -> HydroLoads:
+    """Integrate the panel forces of ``res`` into :class:`HydroLoads` (see module docs)."""
+    n = kin.n
+    f = res.force
+    joints = np.zeros((n, 3))
+    joints[:, :2] = kin.joint_xy
+    link_forces = np.zeros((n, 3))
+    link_moments = np.zeros((n, 3))
+    for i in range(n):
+        sel = panel_link == i
+        link_forces[i] = f[sel].sum(axis=0)
+        link_moments[i] = np.cross(res.centers[sel] - joints[i], f[sel]).sum(axis=0)
+    q = np.einsum("pkj,pk->j", res.panel_jacobian, f)
+    power = -float(np.einsum("pk,pk->", f, res.panel_velocity))
+    return HydroLoads(
+        t=float(kin.t),
+        joint_torques=q,
+        added_mass=added_mass,
+        force=f.sum(axis=0),
+        moment=res.moment(np.zeros(3)),
+        link_forces=link_forces,
+        link_moments=link_moments,
+        power=power,
+    )
+
+
+class FishHydro:
+    """Unsteady panel method around the fish, stepped by the link kinematics.
+
+    Args:
+        robot: fish geometry and water properties.
+        hydro: panel counts, wake and core parameters, towing speed U (free stream
+            (-U, 0, 0) in the body frame).
+        density: mesh density, "default" (live twin) or "fine" (convergence).
+    """
+
+    def __init__(self, robot: RobotConfig, hydro: HydroConfig, density: str = "default") -> None:
+        self.robot = robot
+        self.hydro = hydro
+        self.geometry: FishMeshKinematics = fish_mesh(robot, hydro, density)
+        self.solver = PanelSolver(
+            self.geometry.mesh,
+            rho=robot.water_density_kg_m3,
+            free_stream=(-hydro.free_stream_speed_m_s, 0.0, 0.0),
+            far_field_ratio=hydro.far_field_ratio,
+            free_wake=hydro.free_wake,
+            wake_max_rows=hydro.wake_max_rows,
+            core_radius=hydro.vortex_core_initial_radius_m,
+            core_alpha=hydro.vortex_core_alpha,
+            core_a1=hydro.vortex_core_a1,
+            nu=robot.water_kinematic_viscosity_m2_s,
+        )
+        self.wake: WakeState | None = None
+        self._wake_before: WakeState | None = None
+        self.result: HydroResult | None = None
+        self._vertices = self.geometry.mesh.vertices
+
+    @property
+    def n_panels(self) -> int:
+        """Number of body panels."""
+        return self.geometry.mesh.n_panels
+
+    def step(self, kin: LinkKinematics) -> HydroLoads:
+        """Solve the water at ``kin.t`` with the tail at ``kin`` and return the loads."""
+        check_kinematics(kin, self.geometry.n_links)
+        previous = self.wake
+        if previous is not None and kin.t == previous.t:
+            previous = self._wake_before  # retry of the same step
+        pos, vel, jac = self.geometry.pose(kin)
+        res = self.solver.solve(StepInput(float(kin.t), pos, vel, jac), previous)
+        loads = loads_from_result(res, kin, self.geometry.panel_link, res.added_mass)
+        self._wake_before, self.wake, self.result = previous, res.wake, res
+        self._vertices = pos
+        return loads
+
+    def added_mass(self) -> np.ndarray:
+        """Added-mass matrix (N, N) in joint coordinates at the last step, kg*m^2."""
+        if self.result is None:
+            raise HydroError("added_mass() needs a step first")
+        return self.result.added_mass
+
+    def panel_vertices(self) -> np.ndarray:
+        """(Np, 4, 3) body panel corners at the last pose (rest pose before a step), m."""
+        return self.geometry.mesh.corners(self._vertices)
+
+    def wake_vertices(self) -> np.ndarray:
+        """(Nw, 4, 3) wake panel corners (row-major: newest row first), m."""
+        if self.wake is None or self.wake.n_rows == 0:
+            return np.zeros((0, 4, 3))
+        return wake_corners(self.wake.lines)
+
+    def wake_strengths(self) -> np.ndarray:
+        """(Nw,) wake doublet strengths, m^2/s, matching :meth:`wake_vertices`."""
+        if self.wake is None:
+            return np.zeros(0)
+        return self.wake.mu.ravel().copy()

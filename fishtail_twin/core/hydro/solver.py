@@ -1,0 +1,409 @@
+"""Unsteady source-doublet panel solver: :class:`PanelSolver`, one step at a time.
+
+Problem -> Solver -> Result: a :class:`StepInput` (surface pose and kinematic velocity at
+time t) and the previous :class:`WakeState` go in, a :class:`HydroResult` (strengths,
+pressures, panel forces, optional added-mass matrix and the new wake state) comes out. The
+solver holds only the mesh topology and constants; all time-varying state is returned.
+
+Formulation (Katz & Plotkin, *Low-Speed Aerodynamics*, 2nd ed., 2001):
+
+* Frame: the body frame (fish body frame in the twin). The free stream seen by the body is
+  V_inf (the towed fish: V_inf = (-U, 0, 0)); surface points move with V_kin (deformation).
+  Perturbation potential phi, total fluid velocity V_inf + grad phi.
+* Neumann sources (K&P §12.5, §13.8): sigma_j = n_j . (V_kin,j - V_inf).
+* Dirichlet doublets (K&P Eq. 12.23 with internal perturbation potential 0): at every
+  collocation point (panel centroid, approached from inside)
+  sum_j D_ij mu_j + sum_j S_ij sigma_j + sum_w D_iw mu_w = 0.
+* Kutta condition (K&P §13.8, Eq. 13.36 in the steady form 12.25): the newest wake row has
+  mu_w = mu_upper - mu_lower at each trailing-edge edge, put into the matrix implicitly
+  (its influence is added to the upper and subtracted from the lower panel's column).
+* Time stepping (K&P §13.9-13.12): at each step the wake lines convect with the velocity of
+  the previous solution (free wake: free stream + body sources + body doublets + wake
+  rings, every ring with a Vatistas core growing as r_c^2 = r_0^2 + 4 alpha_L (nu + a_1
+  |Gamma|) age, Nguyen, Kim, Han & Han, J. Aircraft 2016; prescribed wake: the free stream
+  only), the trailing edge at its new position starts a new row, and rows older than
+  ``wake_max_rows`` are dropped.
+* Surface velocity: the outer perturbation potential is -mu, so grad phi = -grad_s mu +
+  sigma n (K&P Eq. 12.37 in least-squares form over neighbouring panels).
+* Pressure: unsteady Bernoulli in the body frame (K&P Eq. 13.28; REFERENCE §3)
+  p_inf - p = rho [dphi/dt + |grad phi|^2 / 2 - V_rel . grad phi], V_rel = V_kin - V_inf
+  (the surface's velocity through the undisturbed water), dphi/dt = -dmu/dt following the
+  panel (backward difference; 0 on the first step). Panel force f = -(p - p_inf) n A.
+* Added mass (joint coordinates q): a unit acceleration of q_j changes the source rates by
+  n . J_j, so dmu/dt = -A^-1 S (n . J_j) with the same (Kutta-augmented) matrix A, the
+  pressure rate is rho dmu/dt and M_a[i, j] = rho sum_P (n . J_i)_P A_P dmu_P/dt. The
+  matrix is returned symmetrized (its skew part, from the Kutta columns, is < 1e-2 of it
+  on the fish; see the tests).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import lu_factor, lu_solve
+
+from fishtail_twin.core.hydro import _kernels as K
+from fishtail_twin.core.hydro.geometry import Mesh, check_vertices
+from fishtail_twin.errors import HydroError
+
+__all__ = ["StepInput", "WakeState", "HydroResult", "PanelSolver", "wake_corners"]
+
+
+@dataclass(frozen=True)
+class StepInput:
+    """Surface state at one instant.
+
+    Attributes:
+        t: time, s.
+        vertices: (Nv, 3) mesh vertex positions, m (body frame).
+        velocity: (Nv, 3) kinematic velocity of the vertices in the body frame, m/s.
+        jacobian: optional (Nv, 3, ndof) d vertex / d q for the added-mass matrix, m/rad.
+    """
+
+    t: float
+    vertices: np.ndarray
+    velocity: np.ndarray
+    jacobian: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class WakeState:
+    """The wake after a step (row 0 is the newest, attached to the trailing edge).
+
+    Attributes:
+        t: time of the step, s.
+        lines: (R + 1, Nte + 1, 3) wake lines, m; lines[0] is the trailing edge.
+        mu: (R, Nte) row strengths, m^2/s (row r spans lines r and r + 1).
+        age: (R,) time since each row was shed, s.
+        line_velocity: (R + 1, Nte + 1, 3) convection velocity of the lines, m/s.
+        mu_body: (Np,) body doublet strengths of the step (for dmu/dt).
+    """
+
+    t: float
+    lines: np.ndarray
+    mu: np.ndarray
+    age: np.ndarray
+    line_velocity: np.ndarray
+    mu_body: np.ndarray
+
+    @property
+    def n_rows(self) -> int:
+        """Number of wake rows."""
+        return int(self.mu.shape[0])
+
+
+@dataclass(frozen=True)
+class HydroResult:
+    """Solution of one step (arrays per body panel unless stated).
+
+    Attributes:
+        t: time, s.
+        sigma: source strengths, m/s.  mu: doublet strengths, m^2/s.
+        centers, normals: (Np, 3), m and unit.  areas: (Np,), m^2.
+        panel_velocity: (Np, 3) kinematic velocity of the panels, m/s.
+        surface_velocity: (Np, 3) fluid velocity on the surface, body frame
+            (V_inf + grad phi), m/s.
+        dmu_dt: dmu/dt following the panel, m^2/s^2.
+        pressure: p - p_inf, Pa.
+        force: (Np, 3) fluid force on each panel, N.
+        added_mass: (ndof, ndof) kg*m^2 (or kg for translations), None without a Jacobian.
+        panel_jacobian: (Np, 3, ndof) mean corner Jacobian of each panel, or None.
+        wake: the wake state after this step.
+    """
+
+    t: float
+    sigma: np.ndarray
+    mu: np.ndarray
+    centers: np.ndarray
+    normals: np.ndarray
+    areas: np.ndarray
+    panel_velocity: np.ndarray
+    surface_velocity: np.ndarray
+    dmu_dt: np.ndarray
+    pressure: np.ndarray
+    force: np.ndarray
+    added_mass: np.ndarray | None
+    panel_jacobian: np.ndarray | None
+    wake: WakeState
+
+    def total_force(self) -> np.ndarray:
+        """Sum of the panel forces, N."""
+        return self.force.sum(axis=0)
+
+    def moment(self, about: np.ndarray) -> np.ndarray:
+        """Moment of the panel forces about the point ``about`` (3,), N*m."""
+        return np.cross(self.centers - about, self.force).sum(axis=0)
+
+
+def wake_corners(lines: np.ndarray) -> np.ndarray:
+    """(R * Nte, 4, 3) wake panel corners from (R + 1, Nte + 1, 3) lines.
+
+    Wake panel (r, k) = (L[r, k+1], L[r, k], L[r+1, k], L[r+1, k+1]): it continues the
+    upper trailing-edge panel, so its normal points to the upper side and the potential
+    jump across it is that between the upper and lower surfaces (Kutta, K&P §12.5).
+    """
+    a = lines[:-1, 1:]
+    b = lines[:-1, :-1]
+    c = lines[1:, :-1]
+    d = lines[1:, 1:]
+    return np.ascontiguousarray(np.stack([a, b, c, d], axis=2).reshape(-1, 4, 3))
+
+
+class PanelSolver:
+    """Unsteady source-doublet panel method on a fixed mesh topology.
+
+    Args:
+        mesh: the closed body (its vertices are only a template; poses come per step).
+        rho: water density, kg/m^3.
+        free_stream: V_inf in the body frame, (3,), m/s.
+        far_field_ratio: point-singularity approximations beyond this x panel diameter.
+        free_wake: convect the wake with the local velocity (else with V_inf only).
+        wake_max_rows: rows kept; older rows are dropped.
+        core_radius: initial Vatistas core radius r_0 of a shed row, m.
+        core_alpha, core_a1, nu: alpha_L, a_1 and the kinematic viscosity (m^2/s) of the
+            core-growth law.
+    """
+
+    def __init__(
+        self,
+        mesh: Mesh,
+        *,
+        rho: float,
+        free_stream: np.ndarray | tuple[float, float, float] = (0.0, 0.0, 0.0),
+        far_field_ratio: float = 5.0,
+        free_wake: bool = True,
+        wake_max_rows: int = 60,
+        core_radius: float = 1e-3,
+        core_alpha: float = 1.25643,
+        core_a1: float = 1e-4,
+        nu: float = 1e-6,
+    ) -> None:
+        self.mesh = mesh
+        self.rho = float(rho)
+        self.free_stream = np.asarray(free_stream, dtype=float).reshape(3)
+        self.far_field_ratio = float(far_field_ratio)
+        self.free_wake = bool(free_wake)
+        self.wake_max_rows = int(wake_max_rows)
+        self.core_radius = float(core_radius)
+        self.core_alpha = float(core_alpha)
+        self.core_a1 = float(core_a1)
+        self.nu = float(nu)
+        n = mesh.n_panels
+        self._src = np.empty((n, n))
+        self._dbl = np.empty((n, n))
+
+    # ------------------------------------------------------------------ pieces
+    def _geometry(self, vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        corners = self.mesh.corners(vertices)
+        pdata = np.empty((corners.shape[0], 8))
+        K.panel_data(corners, pdata)
+        bad = pdata[:, 6] <= 0.0
+        if bad.any():
+            raise HydroError(f"panel {int(np.argmax(bad))} has zero area in this pose")
+        return corners, pdata
+
+    def core_radii(self, mu: np.ndarray, age: np.ndarray) -> np.ndarray:
+        """(R, Nte) core radius of each wake ring, m (REFERENCE §3 growth law)."""
+        growth = 4.0 * self.core_alpha * (self.nu + self.core_a1 * np.abs(mu)) * age[:, None]
+        return np.sqrt(self.core_radius**2 + growth)
+
+    def velocity(
+        self,
+        points: np.ndarray,
+        corners: np.ndarray,
+        pdata: np.ndarray,
+        sigma: np.ndarray,
+        mu: np.ndarray,
+        wake: WakeState | None,
+        wake_lines: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Fluid velocity V_inf + grad phi at points (M, 3) off the body, m/s.
+
+        Body sources and doublets use the initial core radius (points on the trailing edge
+        are then finite); wake rings use their grown cores.
+        """
+        pts = np.ascontiguousarray(points, dtype=float)
+        out = np.empty_like(pts)
+        tmp = np.empty_like(pts)
+        K.source_velocity(corners, pdata, sigma, self.core_radius, pts, self.far_field_ratio, out)
+        core = np.full(mu.shape[0], self.core_radius)
+        K.doublet_velocity(corners, pdata, mu, core, pts, self.far_field_ratio, tmp)
+        out += tmp
+        if wake is not None and wake.n_rows:
+            lines = wake.lines if wake_lines is None else wake_lines
+            wc = wake_corners(lines)
+            wpd = np.empty((wc.shape[0], 8))
+            K.panel_data(wc, wpd)
+            cores = self.core_radii(wake.mu, wake.age).ravel()
+            K.doublet_velocity(wc, wpd, wake.mu.ravel(), cores, pts, self.far_field_ratio, tmp)
+            out += tmp
+        out += self.free_stream
+        return out
+
+    # ------------------------------------------------------------------ the step
+    def solve(self, inp: StepInput, previous: WakeState | None = None) -> HydroResult:
+        """Advance from ``previous`` (None: impulsive start, no wake) to ``inp.t``.
+
+        Raises:
+            HydroError: non-finite input, a zero-area panel, a non-increasing time, or
+                non-finite strengths.
+        """
+        mesh = self.mesh
+        check_vertices(inp.vertices, "vertex positions")
+        check_vertices(inp.velocity, "vertex velocities")
+        if not math.isfinite(inp.t):
+            raise HydroError(f"time is not finite: {inp.t!r}")
+        corners, pdata = self._geometry(inp.vertices)
+        centers = pdata[:, 0:3]
+        normals = pdata[:, 3:6]
+        areas = pdata[:, 6]
+        vpanel = inp.velocity[mesh.panels].mean(axis=1)
+        sigma = np.einsum("ij,ij->i", normals, vpanel - self.free_stream)
+        n_te = mesh.n_te
+        has_wake = n_te > 0
+
+        # --- wake geometry: convect the old lines, attach the new TE line
+        dt = None
+        if previous is not None:
+            dt = inp.t - previous.t
+            if not dt > 0:
+                raise HydroError(f"time must increase: t = {inp.t} after {previous.t}")
+        if has_wake:
+            te_line = inp.vertices[mesh.te_vertices][None]
+            if previous is None:
+                lines = np.concatenate([te_line, te_line])  # zero-length first row
+                mu_old = np.zeros((0, n_te))
+                age_old = np.zeros(0)
+            else:
+                moved = previous.lines + previous.line_velocity * dt
+                lines = np.concatenate([te_line, moved])[: self.wake_max_rows + 1]
+                keep = lines.shape[0] - 2  # old rows kept behind the new one
+                mu_old = previous.mu[:keep]
+                age_old = previous.age[:keep] + dt
+        # --- influence matrices
+        S, D = self._src, self._dbl
+        K.influence_matrices(corners, pdata, centers, True, self.far_field_ratio, S, D)
+        A = D.copy()
+        rhs = -(S @ sigma)
+        if has_wake:
+            wc = wake_corners(lines)
+            wpd = np.empty((wc.shape[0], 8))
+            K.panel_data(wc, wpd)
+            d_new = np.empty((centers.shape[0], n_te))
+            K.doublet_matrix(wc[:n_te], wpd[:n_te], centers, self.far_field_ratio, d_new)
+            A[:, mesh.te_upper] += d_new
+            A[:, mesh.te_lower] -= d_new
+            if mu_old.shape[0]:
+                phi_w = np.empty(centers.shape[0])
+                K.doublet_potential(
+                    wc[n_te:], wpd[n_te:], mu_old.ravel(), centers, self.far_field_ratio, phi_w
+                )
+                rhs -= phi_w
+        lu = lu_factor(A, check_finite=False)
+        mu = lu_solve(lu, rhs, check_finite=False)
+        if not np.isfinite(mu).all():
+            bad = int(np.argmax(~np.isfinite(mu)))
+            raise HydroError(f"non-finite doublet strengths at t = {inp.t} (panel {bad})")
+
+        # --- surface velocity and pressure
+        grad = np.empty_like(centers)
+        K.surface_gradient(pdata, mu, mesh.neighbors, grad)
+        grad_phi = -grad + sigma[:, None] * normals
+        if previous is None:
+            dmu_dt = np.zeros_like(mu)
+        else:
+            dmu_dt = (mu - previous.mu_body) / dt
+        v_rel = vpanel - self.free_stream
+        bern = -dmu_dt + 0.5 * np.einsum("ij,ij->i", grad_phi, grad_phi)
+        bern -= np.einsum("ij,ij->i", v_rel, grad_phi)
+        pressure = -self.rho * bern
+        force = -(pressure * areas)[:, None] * normals
+
+        # --- added mass
+        added_mass = jac_p = None
+        if inp.jacobian is not None:
+            jac_p = inp.jacobian[mesh.panels].mean(axis=1)  # (Np, 3, ndof)
+            nj = np.einsum("ij,ijk->ik", normals, jac_p)  # (Np, ndof)
+            dmu = lu_solve(lu, -(S @ nj), check_finite=False)
+            m_a = self.rho * (nj * areas[:, None]).T @ dmu
+            added_mass = 0.5 * (m_a + m_a.T)
+
+        # --- new wake state
+        if has_wake:
+            mu_new = np.concatenate([(mu[mesh.te_upper] - mu[mesh.te_lower])[None], mu_old])
+            age = np.concatenate([[0.0], age_old])
+            state = WakeState(inp.t, lines, mu_new, age, np.zeros_like(lines), mu)
+            if self.free_wake:
+                vel = self.velocity(lines.reshape(-1, 3), corners, pdata, sigma, mu, state)
+                vel = vel.reshape(lines.shape)
+            else:
+                vel = np.broadcast_to(self.free_stream, lines.shape).copy()
+            if not np.isfinite(vel).all():
+                raise HydroError(f"non-finite wake velocity at t = {inp.t}")
+            state = WakeState(inp.t, lines, mu_new, age, vel, mu)
+        else:
+            empty = np.zeros((0, 0, 3))
+            state = WakeState(inp.t, empty, np.zeros((0, 0)), np.zeros(0), empty, mu)
+        return HydroResult(
+            t=inp.t,
+            sigma=sigma,
+            mu=mu,
+            centers=centers.copy(),
+            normals=normals.copy(),
+            areas=areas.copy(),
+            panel_velocity=vpanel,
+            surface_velocity=grad_phi + self.free_stream,
+            dmu_dt=dmu_dt,
+            pressure=pressure,
+            force=force,
+            added_mass=added_mass,
+            panel_jacobian=jac_p,
+            wake=state,
+        )
+
+    def solve_steady(self, vertices: np.ndarray, wake_length: float) -> HydroResult:
+        """Steady solution with a flat wake of one long row along V_inf (K&P §12.5).
+
+        The body is at rest in the stream V_inf; the wake leaves each trailing-edge edge as
+        one panel of length ``wake_length`` (m) parallel to V_inf.
+        """
+        speed = float(np.linalg.norm(self.free_stream))
+        if speed == 0.0:
+            raise HydroError("a steady solution needs a non-zero free stream")
+        inp = StepInput(0.0, vertices, np.zeros_like(vertices))
+        if self.mesh.n_te == 0:
+            return self.solve(inp)
+        te = vertices[self.mesh.te_vertices]
+        far = (te + self.free_stream / speed * wake_length)[None]
+        # a previous "step" whose only line is the far end: this step's row 0 then spans
+        # the trailing edge to it (the line does not move: zero line velocity)
+        prev = WakeState(
+            -1.0,
+            far,
+            np.zeros((0, self.mesh.n_te)),
+            np.zeros(0),
+            np.zeros_like(far),
+            np.zeros(self.mesh.n_panels),
+        )
+        free = self.free_wake
+        self.free_wake = False
+        try:
+            res = self.solve(inp, prev)
+        finally:
+            self.free_wake = free
+        # remove the dmu/dt term of the artificial step
+        v_rel = -self.free_stream
+        gp = res.surface_velocity - self.free_stream
+        bern = 0.5 * np.einsum("ij,ij->i", gp, gp) - np.einsum("j,ij->i", v_rel, gp)
+        pressure = -self.rho * bern
+        force = -(pressure * res.areas)[:, None] * res.normals
+        return HydroResult(
+            **{
+                **res.__dict__,
+                "dmu_dt": np.zeros_like(res.mu),
+                "pressure": pressure,
+                "force": force,
+            }
+        )
