@@ -23,7 +23,7 @@ def run(quick: bool = False) -> str:
     per_step_ms = 1e3 * s["wall_time_s"] / s["steps"]
     pressures = [0, 50e3, 100e3, 150e3, 200e3, 250e3, 300e3]
     t0 = time.perf_counter()
-    rows = run_sweep(None, pressures, [cfg.pump.frequency_hz], jobs=2, cycles=5, water="panel")
+    rows = run_sweep(cfg, pressures, [cfg.pump.frequency_hz], jobs=2, cycles=5, water="panel")
     sweep_s = time.perf_counter() - t0
     lines = [
         "### Offline coupled twin (panel method, default mesh)",

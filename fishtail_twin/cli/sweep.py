@@ -61,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
         disable=args.json or not sys.stderr.isatty(),
     ) as bar:
         rows = run_sweep(
-            args.config,
+            cfg,
             pressures,
             freqs,
             jobs=args.jobs,
@@ -128,6 +128,15 @@ def write_sweep_outputs(out: Path, rows: list[dict], fit: dict, f0: float) -> li
                 fit["a_N_per_Pa2"],
                 fit["r2"],
                 out / "fig9_mean_thrust_vs_pressure.png",
+            )
+        )
+    with_wake = [r for r in at_f0 if r.get("_wake") is not None and r["pressure_Pa"] > 0]
+    if with_wake:  # Fig. 10: the lowest and the highest pressure side by side
+        pair = [with_wake[0], with_wake[-1]] if len(with_wake) > 1 else with_wake
+        files.append(
+            plots.plot_wake(
+                [(f"{r['pressure_Pa'] / 1e3:.0f} kPa", *r["_wake"]) for r in pair],
+                out / "fig10_wake.png",
             )
         )
     freqs = sorted({r["frequency_Hz"] for r in rows})

@@ -11,6 +11,8 @@ from typing import Any
 
 import numpy as np
 
+from fishtail_twin.config import TwinConfig
+from fishtail_twin.core.scenario import Case
 from fishtail_twin.errors import InputError
 
 __all__ = ["parse_list", "fit_parabola", "run_sweep"]
@@ -56,55 +58,66 @@ def _init_worker(threads: int) -> None:
     os.environ["NUMBA_NUM_THREADS"] = str(threads)
 
 
-def _run_one(config_dir: str | None, kwargs: dict[str, Any]) -> dict[str, Any]:
-    from fishtail_twin.config import load_config
-    from fishtail_twin.core.scenario import Case, run_case
-
+def _run_one(cfg: TwinConfig, case: Case) -> dict[str, Any]:
+    from fishtail_twin.core.scenario import run_case
     from fishtail_twin.output import wake_snapshot
 
-    result = run_case(load_config(config_dir), Case(**kwargs))
+    result = run_case(cfg, case)
+    run_cfg = result.twin.cfg
     return {
-        "pressure_Pa": kwargs["pressure_pa"],
-        "frequency_Hz": kwargs["frequency_hz"],
+        "pressure_Pa": run_cfg.pump.amplitude_pa,
+        "frequency_Hz": run_cfg.pump.frequency_hz,
         **result.stats,
         "_record": result.record.arrays(),
         "_wake": wake_snapshot(result.twin.state.water),
     }
 
 
+def run_cases(
+    jobs_list: Sequence[tuple[TwinConfig, Case]],
+    jobs: int = 2,
+    progress: Callable[[int], None] | None = None,
+) -> list[dict[str, Any]]:
+    """Run (config, case) pairs, in ``jobs`` processes; rows in the input order.
+
+    Each row holds the ``simulate --json`` keys, ``pressure_Pa``, ``frequency_Hz``,
+    ``_record`` (the time-series arrays) and ``_wake`` (a wake snapshot or None).
+    """
+    if jobs <= 1 or len(jobs_list) <= 1:
+        rows = []
+        for cfg, case in jobs_list:
+            rows.append(_run_one(cfg, case))
+            if progress:
+                progress(1)
+        return rows
+    threads = max(1, (os.cpu_count() or 1) // jobs)
+    rows_by_index: dict[int, dict[str, Any]] = {}
+    with ProcessPoolExecutor(
+        max_workers=jobs,
+        mp_context=get_context("spawn"),
+        initializer=_init_worker,
+        initargs=(threads,),
+    ) as pool:
+        futures = {pool.submit(_run_one, cfg, case): i for i, (cfg, case) in enumerate(jobs_list)}
+        for fut in as_completed(futures):
+            rows_by_index[futures[fut]] = fut.result()
+            if progress:
+                progress(1)
+    return [rows_by_index[i] for i in range(len(jobs_list))]
+
+
 def run_sweep(
-    config_dir: str | None,
+    cfg: TwinConfig,
     pressures: Sequence[float],
     frequencies: Sequence[float],
     jobs: int = 2,
     progress: Callable[[int], None] | None = None,
     **case_kwargs: Any,
 ) -> list[dict[str, Any]]:
-    """Run every (pressure, frequency) pair; rows sorted by frequency then pressure.
-
-    Each row holds the ``simulate --json`` keys plus ``_record`` (the time series arrays).
-    """
+    """Run every (pressure, frequency) pair; rows sorted by frequency then pressure."""
     cases = [
-        dict(pressure_pa=p, frequency_hz=f, **case_kwargs) for f in frequencies for p in pressures
+        (cfg, Case(pressure_pa=p, frequency_hz=f, **case_kwargs))
+        for f in frequencies
+        for p in pressures
     ]
-    rows: list[dict[str, Any]] = []
-    if jobs <= 1:
-        for c in cases:
-            rows.append(_run_one(config_dir, c))
-            if progress:
-                progress(1)
-    else:
-        threads = max(1, (os.cpu_count() or 1) // jobs)
-        with ProcessPoolExecutor(
-            max_workers=jobs,
-            mp_context=get_context("spawn"),
-            initializer=_init_worker,
-            initargs=(threads,),
-        ) as pool:
-            futures = [pool.submit(_run_one, config_dir, c) for c in cases]
-            for fut in as_completed(futures):
-                rows.append(fut.result())
-                if progress:
-                    progress(1)
-    rows.sort(key=lambda r: (r["frequency_Hz"], r["pressure_Pa"]))
-    return rows
+    return run_cases(cases, jobs=jobs, progress=progress)
