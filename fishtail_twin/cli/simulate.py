@@ -26,8 +26,8 @@ def add_case_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--water",
         choices=("panel", "standin", "none"),
-        default="panel",
-        help="water model (default: the panel method)",
+        default=None,
+        help="water model (default: hydro.yaml 'model')",
     )
     parser.add_argument(
         "--coupling",
@@ -110,7 +110,8 @@ def run(args: argparse.Namespace) -> int:
     p = run_cfg.pump
     print(
         f"{p.amplitude_pa / 1e3:.0f} kPa, {p.frequency_hz:g} Hz, "
-        f"U = {run_cfg.hydro.free_stream_speed_m_s:g} m/s, water: {case.water}, "
+        f"U = {run_cfg.hydro.free_stream_speed_m_s:g} m/s, "
+        f"water: {case.water or run_cfg.hydro.model}, "
         f"coupling: {case.coupling}"
     )
     print(

@@ -47,7 +47,7 @@ class Case:
     speed_m_s: float | None = None
     cycles: float = 6.0
     coupling: str = "added_mass"
-    water: str = "panel"
+    water: str | None = None  # None: hydro.yaml's ``model``
 
 
 @dataclass
@@ -99,7 +99,8 @@ def run_case(
             f"--cycles must be at least {drop + 1}: {drop} start-up cycle(s) are dropped "
             "from the statistics and at least one whole cycle is averaged"
         )
-    twin = Twin(cfg, make_water(cfg, case.water), coupling=case.coupling)
+    water = case.water if case.water is not None else cfg.hydro.model
+    twin = Twin(cfg, make_water(cfg, water), coupling=case.coupling)
     duration = case.cycles / cfg.pump.frequency_hz
     t0 = time.perf_counter()
     rec = twin.run(duration, progress=progress)
