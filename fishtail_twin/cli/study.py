@@ -1,0 +1,115 @@
+"""``fishtail-twin study``: convergence (mesh, steps, wake), towed and frequency studies."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from fishtail_twin.cli._common import add_config_argument, print_json
+
+COMMAND = "study"
+HELP = "parameter studies: convergence (mesh, steps per cycle, wake length), towed, frequency"
+
+_GROUPS = {
+    "convergence": ("mesh", "steps", "wake"),
+    "towed": ("towed",),
+    "frequency": ("frequency",),
+}
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("name", choices=sorted(_GROUPS) + ["mesh", "steps", "wake"])
+    add_config_argument(parser)
+    parser.add_argument("--cycles", type=float, default=6.0, help="pump cycles per run")
+    parser.add_argument("--jobs", type=int, default=2, help="parallel processes")
+    parser.add_argument(
+        "--out",
+        default="docs",
+        metavar="DIR",
+        help="where the Markdown table and the plot go (default docs/)",
+    )
+    parser.add_argument("--json", action="store_true", help="print the rows as JSON")
+
+
+def run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from fishtail_twin.config import load_config
+    from fishtail_twin.core.studies import run_study, study_cases
+
+    cfg = load_config(args.config)
+    studies = _GROUPS.get(args.name, (args.name,))
+    total = sum(len(study_cases(cfg, s)) for s in studies)
+    results = {}
+    with tqdm(
+        total=total,
+        desc=f"study {args.name}",
+        unit="run",
+        file=sys.stderr,
+        disable=args.json or not sys.stderr.isatty(),
+    ) as bar:
+        for s in studies:
+            results[s] = run_study(cfg, s, args.cycles, jobs=args.jobs, progress=bar.update)
+    out = Path(args.out)
+    md, png = write_study(out, args.name, results, cfg, args.cycles)
+    if args.json:
+        print_json(
+            {
+                s: [{k: v for k, v in r.items() if not k.startswith("_")} for r in rows]
+                for s, rows in results.items()
+            }
+        )
+    else:
+        print(md.read_text())
+        print(f"wrote {md} and {png}")
+    return 0
+
+
+def write_study(out: Path, name: str, results: dict, cfg, cycles: float) -> tuple[Path, Path]:
+    """A Markdown table per study and one figure of mean thrust against each parameter."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(1, len(results), figsize=(4.5 * len(results), 3.6), squeeze=False)
+    lines = [
+        f"# Study: {name}",
+        "",
+        f"Written by `fishtail-twin study {name} --cycles {cycles:g}`. Default robot, "
+        f"{cfg.pump.amplitude_pa / 1e3:.0f} kPa, {cfg.pump.frequency_hz:g} Hz unless varied; "
+        "means over whole cycles after the start-up cycles.",
+        "",
+    ]
+    for ax, rows in zip(axes[0], results.values(), strict=True):
+        param = rows[0]["parameter"]
+        lines += [
+            f"## {param}",
+            "",
+            f"| {param} | mean thrust [mN] | change vs previous | thrust ampl. [mN] "
+            "| side-force ampl. [mN] | tip ampl. [mm] | real-time factor |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for r in rows:
+            ch = r["change_vs_previous"]
+            lines.append(
+                f"| {r['value']:g} | {r['mean_thrust_N'] * 1e3:.3f} | "
+                f"{'-' if ch is None else f'{100 * ch:+.2f} %'} | "
+                f"{r['thrust_amplitude_N'] * 1e3:.3f} | {r['side_force_amplitude_N'] * 1e3:.3f} | "
+                f"{r['tip_amplitude_m'] * 1e3:.2f} | {r['real_time_factor']:.2f} |"
+            )
+        lines.append("")
+        ax.plot([r["value"] for r in rows], [r["mean_thrust_N"] * 1e3 for r in rows], "o-")
+        ax.set_xlabel(param)
+        ax.set_ylabel("mean thrust [mN]")
+        ax.grid(alpha=0.3)
+    png = out / f"study_{name}.png"
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
+    lines.append(f"![{name}]({png.name})")
+    md = out / f"study_{name}.md"
+    md.write_text("\n".join(lines) + "\n")
+    return md, png
