@@ -165,6 +165,7 @@ class TwinLaunch:
         self._node = None
         self._inproc: list[Any] = []
         self._last_ns = -1
+        self._collected = 0
         self._thrust: list[tuple[int, float]] = []
         self._signal = 0
         self._old_handlers: dict[int, Any] = {}
@@ -315,11 +316,16 @@ class TwinLaunch:
             if name not in specs:
                 raise InputError(f"cannot collect unknown topic {name!r}")
             store = self.result.messages.setdefault(name, [])
+
+            def keep(data: bytes, store: list[bytes] = store) -> None:
+                store.append(data)
+                self._collected += 1
+
             self._subs.append(
                 node.create_subscription(
                     topics.message_class(specs[name]),
                     name,
-                    store.append,
+                    keep,
                     topics.qos_profile(specs[name]),
                     raw=True,
                 )
@@ -414,9 +420,22 @@ class TwinLaunch:
                 self._fail(None, f"no sim-time progress for {self.stall_timeout_s:g} s")
                 break
             if self._last_ns >= target_ns and self._thrust and self._thrust[-1][0] >= target_ns:
+                self._drain()
                 break
         self._summarize()
         return self.result
+
+    def _drain(self) -> None:
+        """Take what the collect subscriptions still have in flight: spin until two
+        consecutive 50 ms waits bring no new message (the twin is paused at the run limit,
+        so nothing new is produced)."""
+        if not self.collect:
+            return
+        quiet = 0
+        while quiet < 2:
+            before = self._collected
+            self._spin_once()
+            quiet = quiet + 1 if self._collected == before else 0
 
     def _spin_once(self) -> None:
         try:

@@ -1,0 +1,170 @@
+"""The ROS twin's nodes, run as real processes in the session's isolated domain.
+
+Each test launches the twin for well under two simulated seconds. The water model is the
+one ``hydro.yaml`` selects; the offline reference uses the same one.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from rclpy.serialization import deserialize_message
+
+from fishtail_twin.config import load_config
+from fishtail_twin.core.chain import Chain
+from fishtail_twin.core.pump import Pump
+from fishtail_twin.core.scenario import make_water
+from fishtail_twin.core.twin import Twin
+from fishtail_twin.ros import convert
+from fishtail_twin.ros.launch import TwinLaunch, launch_twin
+from fishtail_twin.ros.topics import message_class
+
+pytestmark = pytest.mark.ros
+
+CFG = load_config()
+T = CFG.topics
+DT_NS = int(round(CFG.chain.dt_s * 1e9))
+DURATION = 0.6  # s of sim time: 30 steps at dt = 0.02 s
+STEPS = int(round(DURATION * 1e9)) // DT_NS
+COLLECT = [
+    T.joint_states.name,
+    T.pressure.name,
+    T.hydro_wrench.name,
+    T.link_poses.name,
+    T.hydro_joint_torques.name,
+    T.hydro_added_mass.name,
+    T.clock.name,
+]
+
+
+def decode(result, spec):
+    cls = message_class(spec)
+    return [deserialize_message(b, cls) for b in result.messages[spec.name]]
+
+
+@pytest.fixture(scope="module")
+def run1():
+    r = launch_twin(duration_s=DURATION, collect=COLLECT)
+    assert r.ok, r.message
+    return r
+
+
+@pytest.fixture(scope="module")
+def offline():
+    twin = Twin(CFG, water=make_water(CFG, CFG.hydro.model))
+    states = [twin.state]
+    for _ in range(STEPS):
+        states.append(twin.step())
+    return twin, states
+
+
+def test_message_contents_and_units(run1):
+    js = decode(run1, T.joint_states)
+    # One joint state per step, t_0 .. t_STEPS, stamped with sim time k * dt.
+    assert [convert.time_to_ns(m.header.stamp) for m in js] == [k * DT_NS for k in range(STEPS + 1)]
+    assert list(js[0].name) == [f"joint_{i}" for i in range(1, CFG.robot.n_links + 1)]
+    pressures = decode(run1, T.pressure)
+    assert [convert.time_to_ns(m.header.stamp) for m in pressures] == [
+        k * DT_NS for k in range(1, STEPS + 1)
+    ]
+    # Pressure in Pa: the core pump evaluated at the same sim times.
+    pump = Pump(CFG.pump)
+    expected = [pump.advance_to(k * DT_NS * 1e-9) for k in range(1, STEPS + 1)]
+    assert [m.fluid_pressure for m in pressures] == expected
+    # effort = pressure torque tau_p(p_k) in N*m, from the chain's polynomial.
+    chain = Chain(CFG.robot, CFG.chain)
+    for k in (1, STEPS // 2, STEPS):
+        np.testing.assert_array_equal(
+            js[k].effort, chain.pressure_torque(pressures[k - 1].fluid_pressure)
+        )
+    wrenches = decode(run1, T.hydro_wrench)
+    assert len(wrenches) == STEPS + 1
+    assert {w.header.frame_id for w in wrenches} == {"fish_body"}
+    # Link poses: link 1 at the body origin, link i+1 one bar length from link i.
+    _, xy, ang = convert.link_poses_arrays(decode(run1, T.link_poses)[-1])
+    np.testing.assert_allclose(
+        np.linalg.norm(np.diff(xy, axis=0), axis=1), CFG.robot.link_length_m[:-1], rtol=1e-12
+    )
+    np.testing.assert_allclose(ang, np.cumsum(js[-1].position), rtol=1e-12, atol=1e-15)
+    # Added mass: symmetric, positive definite N x N, kg*m^2.
+    t, m_a = convert.stamped_array_from_msg(decode(run1, T.hydro_added_mass)[-1])
+    assert m_a.shape == (CFG.robot.n_links,) * 2
+    np.testing.assert_allclose(m_a, m_a.T, rtol=1e-12, atol=1e-18)
+    assert np.all(np.linalg.eigvalsh(m_a) > 0)
+    clocks = decode(run1, T.clock)
+    assert convert.time_to_ns(clocks[-1].clock) == STEPS * DT_NS
+    assert run1.steps == STEPS and run1.sim_time_s == pytest.approx(DURATION, rel=1e-12)
+
+
+def test_ros_equals_offline(run1, offline):
+    _, states = offline
+    js = decode(run1, T.joint_states)
+    q_ros = np.array([m.position for m in js])
+    qd_ros = np.array([m.velocity for m in js])
+    q_off = np.array([s.chain.q for s in states])
+    qd_off = np.array([s.chain.qd for s in states])
+    # Same core calls with the same float64 arguments: identical to the last bit.
+    np.testing.assert_array_equal(q_ros, q_off)
+    np.testing.assert_array_equal(qd_ros, qd_off)
+    thrust = [convert.wrench_arrays(w)[1][0] for w in decode(run1, T.hydro_wrench)]
+    assert thrust[1:] == [float(s.loads.force[0]) for s in states[1:]]
+    assert np.max(np.abs(q_off[-1])) > 1e-3  # the tail actually moved
+
+
+def test_lockstep_runs_are_bit_identical(run1):
+    r2 = launch_twin(duration_s=DURATION, collect=COLLECT)
+    assert r2.ok, r2.message
+    for name in COLLECT:
+        assert r2.messages[name] == run1.messages[name], name
+
+
+@pytest.mark.parametrize("kwargs", [{"composed": True}, {"mode": "realtime"}])
+def test_composed_and_realtime_give_the_same_payloads(run1, kwargs):
+    names = [T.joint_states.name, T.hydro_wrench.name]
+    short = int(round(0.3e9)) // DT_NS
+    r = launch_twin(duration_s=short * DT_NS * 1e-9, collect=names, **kwargs)
+    assert r.ok, r.message
+    for name in names:
+        assert r.messages[name] == run1.messages[name][: short + 1], name
+
+
+def test_runtime_parameter_change_and_refusal():
+    t_change = 0.4
+    with TwinLaunch(collect=[T.pressure.name]) as twin:
+        twin.start()
+        twin.run_until(t_change)
+        (bad,) = twin.set_parameters("pump", {"amplitude_pa": 4.0e5})
+        assert not bad.successful
+        assert "rated_pressure_pa" in bad.reason and "amplitude_pa" in bad.reason
+        (wrong_type,) = twin.set_parameters("pump", {"frequency_hz": "fast"})
+        assert not wrong_type.successful
+        ok = twin.set_parameters("pump", {"amplitude_pa": 1.0e5, "frequency_hz": 2.0})
+        assert all(r.successful for r in ok)
+        result = twin.run_until(1.0)
+    assert result.ok, result.message
+    got = {convert.time_to_ns(m.header.stamp): m.fluid_pressure for m in decode(result, T.pressure)}
+    # Reference: the core pump, changed at t_change between two steps (phase-continuous).
+    pump = Pump(CFG.pump)
+    n_change = int(round(t_change * 1e9)) // DT_NS
+    for k in range(1, n_change + 1):
+        assert got[k * DT_NS] == pump.advance_to(k * DT_NS * 1e-9)
+    pump.set_parameters(amplitude_pa=1.0e5, frequency_hz=2.0)
+    for k in range(n_change + 1, int(round(1e9)) // DT_NS + 1):
+        assert got[k * DT_NS] == pump.advance_to(k * DT_NS * 1e-9)
+
+
+def test_bad_parameter_refused_at_start_up(tmp_path):
+    bad = tmp_path / "bad_pump.yaml"
+    bad.write_text("/fishtail/pump:\n  ros__parameters:\n    amplitude_pa: 400000.0\n")
+    proc = subprocess.run(
+        [sys.executable, "-m", "fishtail_twin", "node", "pump", "--ros-args", "--params-file", bad],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 2
+    assert "key 'amplitude_pa'" in proc.stderr and "rated_pressure_pa" in proc.stderr
+    assert "Traceback" not in proc.stderr
