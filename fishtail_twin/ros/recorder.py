@@ -304,13 +304,60 @@ def record(
             rclpy.try_shutdown()
 
 
-def main(args: list[str] | None = None) -> int:
-    """Entry point of ``fishtail-twin node recorder [--ros-args ...]``; returns the exit code."""
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+def split_cli_args(args: Sequence[str]) -> tuple[list[str], dict[str, Any]]:
+    """Pull ``-o/--output PATH``, ``-a/--all`` and ``--topics T ...`` out of an argv.
+
+    The launcher runs ``fishtail-twin node recorder -o PATH -a`` and ``cli/node.py`` puts
+    those after the params files inside ``--ros-args``, so they are taken out wherever
+    they are; the rest goes to ``rclpy.init``. None of them is a ROS argument.
+
+    Returns:
+        (the remaining argv, parameter overrides for :class:`Recorder`).
+    """
+    rest: list[str] = []
+    params: dict[str, Any] = {}
+    args = list(args)
+    i = 0
+    while i < len(args):
+        a = args[i]
+        if a in ("-o", "--output") and i + 1 < len(args):
+            params["output"] = args[i + 1]
+            i += 2
+        elif a in ("-a", "--all"):
+            params["all"] = True
+            i += 1
+        elif a == "--topics":
+            i += 1
+            names = []
+            while i < len(args) and not args[i].startswith("-"):
+                names.append(args[i])
+                i += 1
+            params["topics"] = names
+        else:
+            rest.append(a)
+            i += 1
+    return rest, params
+
+
+def main(args: list[str] | None = None, cfg: Any = None) -> int:
+    """Entry point of ``fishtail-twin node recorder [-o PATH] [-a] [--ros-args ...]``.
+
+    Args:
+        args: argv (ROS arguments, plus the ``-o``/``-a``/``--topics`` shortcuts).
+        cfg: the :class:`~fishtail_twin.config.TwinConfig` the caller loaded, if any (its
+            directory becomes ``config_dir``).
+
+    Returns:
+        The exit code: 0, 1 (write failed), 2 (bad parameters or output path).
+    """
+    argv, params = split_cli_args(sys.argv if args is None else args)
+    if cfg is not None and getattr(cfg, "directory", ""):
+        params.setdefault("config_dir", str(cfg.directory))
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     node = None
     try:
         with stop_on_signals() as stop:
-            node = Recorder()
+            node = Recorder(**params)
             try:
                 spin_recorder(node, stop)
             finally:

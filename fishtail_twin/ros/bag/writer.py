@@ -160,6 +160,7 @@ class BagWriter:
         self._closed = False
         self._prepare_directory()
         self._open_file()
+        self._write_metadata_yaml()  # so that even a killed recording is a recognisable bag
 
     # ------------------------------------------------------------------ set-up
     def _prepare_directory(self) -> None:
