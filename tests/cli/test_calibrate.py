@@ -13,25 +13,17 @@ from fishtail_twin.config import ChainConfig, load_section
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "fe_tables"
 TIP, PRESS = str(EXAMPLES / "tip_force.csv"), str(EXAMPLES / "pressure.csv")
+HEADER = "force_N,theta_1_rad,theta_2_rad,theta_3_rad,theta_4_rad\n"
+
+
+def calibrate_args(tip: str, out, *extra: str) -> list[str]:
+    return ["calibrate", "--tip-force", tip, "--pressure", PRESS, "-o", str(out), *extra]
 
 
 def test_calibrate_examples_json(tmp_path, capsys):
     out = tmp_path / "chain.yaml"
     fig = tmp_path / "fig5.png"
-    rc = main(
-        [
-            "calibrate",
-            "--tip-force",
-            TIP,
-            "--pressure",
-            PRESS,
-            "-o",
-            str(out),
-            "--plot",
-            str(fig),
-            "--json",
-        ]
-    )
+    rc = main(calibrate_args(TIP, out, "--plot", str(fig), "--json"))
     assert rc == 0
     result = json.loads(capsys.readouterr().out)
     # the known chain of examples/fe_tables/make_tables.py (tables written to 12 digits)
@@ -54,23 +46,15 @@ def test_calibrate_examples_json(tmp_path, capsys):
     "tip_text,message",
     [
         ("force_N,theta_1_rad\n0,0\n1,1\n2,2\n", "missing column 'theta_2_rad'"),
-        ("force_N,theta_1_rad,theta_2_rad,theta_3_rad,theta_4_rad\n0,0,0,0,0\n", "too few rows"),
-        (
-            "force_N,theta_1_rad,theta_2_rad,theta_3_rad,theta_4_rad\n0,0,0,0,0\n2,.1,.1,.1,.1\n1,.2,.2,.2,.2\n",
-            "not strictly monotonic",
-        ),
-        (
-            "force_N,theta_1_rad,theta_2_rad,theta_3_rad,theta_4_rad\n0,0,0,0,0\n1,.1,.1,NaN,.1\n2,.2,.2,.2,.2\n",
-            "finite",
-        ),
+        (HEADER + "0,0,0,0,0\n", "too few rows"),
+        (HEADER + "0,0,0,0,0\n2,.1,.1,.1,.1\n1,.2,.2,.2,.2\n", "not strictly monotonic"),
+        (HEADER + "0,0,0,0,0\n1,.1,.1,NaN,.1\n2,.2,.2,.2,.2\n", "finite"),
     ],
 )
 def test_bad_table_exit_2(tmp_path, capsys, tip_text, message):
     tip = tmp_path / "tip.csv"
     tip.write_text(tip_text)
-    rc = main(
-        ["calibrate", "--tip-force", str(tip), "--pressure", PRESS, "-o", str(tmp_path / "o.yaml")]
-    )
+    rc = main(calibrate_args(str(tip), tmp_path / "o.yaml"))
     err = capsys.readouterr().err
     assert rc == 2
     assert message in err and err.count("\n") == 1 and "Traceback" not in err
@@ -78,41 +62,9 @@ def test_bad_table_exit_2(tmp_path, capsys, tip_text, message):
 
 
 def test_missing_file_and_bad_output_dir_exit_2(tmp_path, capsys):
-    rc = main(
-        [
-            "calibrate",
-            "--tip-force",
-            str(tmp_path / "no.csv"),
-            "--pressure",
-            PRESS,
-            "-o",
-            str(tmp_path / "o.yaml"),
-        ]
-    )
-    assert rc == 2 and "file not found" in capsys.readouterr().err
-    rc = main(
-        [
-            "calibrate",
-            "--tip-force",
-            TIP,
-            "--pressure",
-            PRESS,
-            "-o",
-            str(tmp_path / "no" / "o.yaml"),
-        ]
-    )
-    assert rc == 2 and "does not exist" in capsys.readouterr().err
-    rc = main(
-        [
-            "calibrate",
-            "--tip-force",
-            TIP,
-            "--pressure",
-            PRESS,
-            "-o",
-            str(tmp_path / "o.yaml"),
-            "--order",
-            "0",
-        ]
-    )
-    assert rc == 2 and "--order" in capsys.readouterr().err
+    assert main(calibrate_args(str(tmp_path / "no.csv"), tmp_path / "o.yaml")) == 2
+    assert "file not found" in capsys.readouterr().err
+    assert main(calibrate_args(TIP, tmp_path / "no" / "o.yaml")) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert main(calibrate_args(TIP, tmp_path / "o.yaml", "--order", "0")) == 2
+    assert "--order" in capsys.readouterr().err

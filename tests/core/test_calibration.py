@@ -7,18 +7,12 @@ import dataclasses
 import numpy as np
 import pytest
 
-from fishtail_twin.config import load_config
 from fishtail_twin.core.calibration import calibrate, plot_bending_angle, read_table
 from fishtail_twin.core.chain import Chain
 from fishtail_twin.errors import CalibrationError
 
 K_TRUE = np.array([0.9, 0.55, 0.3, 0.12])
 C_TRUE = np.array([[3e-7, 5e-13], [2.5e-7, 3e-13], [2e-7, 1e-13], [1.2e-7, 2e-13]])
-
-
-@pytest.fixture(scope="module")
-def cfg():
-    return load_config()
 
 
 def known_chain(cfg) -> Chain:

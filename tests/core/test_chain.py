@@ -9,32 +9,12 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from fishtail_twin.config import load_config
 from fishtail_twin.core.chain import Chain, bar_mid_thickness
 from fishtail_twin.errors import InputError, SimulationError
 
 
-@pytest.fixture(scope="module")
-def cfg():
-    return load_config()
-
-
 def make_chain(cfg, **changes) -> Chain:
     return Chain(cfg.robot, dataclasses.replace(cfg.chain, **changes))
-
-
-def one_link(cfg, **changes) -> Chain:
-    robot = dataclasses.replace(cfg.robot, n_links=1, link_length_m=(0.03,))
-    chain = dataclasses.replace(
-        cfg.chain,
-        n_joints=1,
-        stiffness_nm_per_rad=(0.5,),
-        damping_nms_per_rad=(0.0,),
-        torque_poly_order=1,
-        torque_poly_coeffs=(1e-7,),
-        **changes,
-    )
-    return Chain(robot, chain)
 
 
 def one_link_inertia(robot) -> float:
@@ -50,8 +30,8 @@ def one_link_inertia(robot) -> float:
 
 
 # ----------------------------------------------------------------------------- linear
-def test_one_link_natural_frequency(cfg):
-    chain = one_link(cfg, integrator="midpoint")
+def test_one_link_natural_frequency(one_link):
+    chain = one_link(integrator="midpoint")
     inertia = one_link_inertia(chain.robot)
     f_ref = math.sqrt(0.5 / inertia) / (2 * math.pi)  # sqrt(k/I), hand formula above
     np.testing.assert_allclose(chain.natural_frequencies()[0], f_ref, rtol=1e-12)
@@ -109,9 +89,9 @@ def test_small_tip_force_matches_cantilever_chain(cfg):
     np.testing.assert_allclose(-r[-1, 1], deflection, rtol=1e-6)
 
 
-def test_one_link_large_deflection_statics(cfg):
+def test_one_link_large_deflection_statics(one_link):
     """k q = F L cos q for a fixed-direction force normal to the undeformed bar."""
-    chain = one_link(cfg)
+    chain = one_link()
     force = 20.0  # N: q about 0.8 rad
     q = chain.statics(0.0, tip_force=[0.0, -force])[0]
     q_ref = brentq(lambda x: 0.5 * x - force * 0.03 * math.cos(x), 0.0, 2.0, xtol=1e-15)

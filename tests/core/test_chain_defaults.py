@@ -2,21 +2,13 @@
 
 from __future__ import annotations
 
-import dataclasses
 import json
 
 import numpy as np
-import pytest
 
 from fishtail_twin.cli import main
-from fishtail_twin.config import load_config
 from fishtail_twin.core import chain_defaults as cd
 from fishtail_twin.core.chain import Chain
-
-
-@pytest.fixture(scope="module")
-def cfg():
-    return load_config()
 
 
 def test_chain_yaml_holds_the_derived_defaults(cfg):
@@ -33,18 +25,10 @@ def test_beam_stiffness_by_hand(cfg):
     np.testing.assert_allclose(cd.beam_stiffness(cfg.robot)[0], k1, rtol=1e-14)
 
 
-def test_strip_added_mass_one_link(cfg):
+def test_strip_added_mass_one_link(one_link):
     """One rigid link swinging about its joint: M_a = int m_a(x) x^2 dx, exact for Gauss."""
-    robot = dataclasses.replace(cfg.robot, n_links=1, link_length_m=(0.03,))
-    chain_cfg = dataclasses.replace(
-        cfg.chain,
-        n_joints=1,
-        stiffness_nm_per_rad=(1.0,),
-        damping_nms_per_rad=(0.0,),
-        torque_poly_order=1,
-        torque_poly_coeffs=(1e-7,),
-    )
-    chain = Chain(robot, chain_cfg)
+    chain = one_link()
+    robot = chain.robot
     L, c, rho = 0.03, robot.fin_chord_m, robot.water_density_kg_m3
     m_b = rho * np.pi * (robot.tail_height_m / 2) ** 2
     m_f = rho * np.pi * (robot.fin_span_m / 2) ** 2
