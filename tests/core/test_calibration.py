@@ -51,6 +51,11 @@ def tables(cfg, tmp_path_factory):
     )
 
 
+def fit_files(cfg, tip_path, press_path, order):
+    tip, press = read_table(tip_path, "force_N", 4), read_table(press_path, "pressure_Pa", 4)
+    return calibrate(cfg.robot, cfg.chain, tip, press, order=order)
+
+
 def test_recovers_known_chain_at_large_angles(cfg, tables):
     tip_path, press_path, tip, forces = tables
     assert tip[-1].sum() > 1.2 and np.max(tip) > 0.3  # large deflection in the data
@@ -58,13 +63,7 @@ def test_recovers_known_chain_at_large_angles(cfg, tables):
     arm = np.cumsum(np.asarray(cfg.robot.link_length_m)[::-1])[::-1]
     k_small = forces[-1] * arm / tip[-1]
     assert np.max(np.abs(k_small / K_TRUE - 1)) > 0.1
-    result = calibrate(
-        cfg.robot,
-        cfg.chain,
-        read_table(tip_path, "force_N", 4),
-        read_table(press_path, "pressure_Pa", 4),
-        order=2,
-    )
+    result = fit_files(cfg, tip_path, press_path, order=2)
     # exact synthetic data (repr floats): recovered to the statics' Newton tolerance
     np.testing.assert_allclose(result.stiffness, K_TRUE, rtol=1e-9)
     np.testing.assert_allclose(result.torque_coeffs, C_TRUE, rtol=1e-8)
@@ -92,13 +91,7 @@ def test_noisy_tables_fit_within_noise(cfg, tables, tmp_path):
 
 def test_order_one_fit_of_quadratic_data_reports_its_error(cfg, tables):
     tip_path, press_path, *_ = tables
-    result = calibrate(
-        cfg.robot,
-        cfg.chain,
-        read_table(tip_path, "force_N", 4),
-        read_table(press_path, "pressure_Pa", 4),
-        order=1,
-    )
+    result = fit_files(cfg, tip_path, press_path, order=1)
     assert result.torque_coeffs.shape == (4, 1)
     # a line cannot follow the p^2 part: measured 0.029 rad
     assert result.max_abs_angle_error_rad > 1e-2
