@@ -22,8 +22,11 @@ Equations of motion (Lagrange, in joint coordinates; SI units, N*m)::
 
 With absolute angles phi = T q (T lower-triangular ones) and the centre of link i at
 r_ci = sum_j b_ij u(phi_j), u(phi) = (cos phi, sin phi), b_ij = -L_j (j < i), -d_i
-(j = i), 0 (j > i), the kinetic energy gives, with C = B^T diag(m) B (Greenwood,
-*Principles of Dynamics*, 2nd ed., 1988, §6.4, Lagrange's equations for a planar chain)::
+(j = i), 0 (j > i), the kinetic energy is
+T = 1/2 sum_jk C_jk cos(phi_j - phi_k) phidot_j phidot_k + 1/2 sum_j I_j phidot_j^2 with
+C = B^T diag(m) B (I_j about the centre of link j), and Lagrange's equations
+d/dt dT/dphidot - dT/dphi = Q_phi give (our derivation; tested against the link kinetic
+energy in tests/core/test_chain.py)::
 
     M_phi[j, k] = C[j, k] cos(phi_j - phi_k) + delta_jk I_j
     h_phi[j]    = sum_k C[j, k] sin(phi_j - phi_k) phidot_k^2
@@ -37,20 +40,23 @@ a step.
 
 Time integration, fixed step h (``ChainConfig.integrator``):
 
-* ``generalized_alpha``: Chung & Hulbert, J. Appl. Mech. 60 (1993) 371, eqs. (25)-(26)
-  for the parameters from the spectral radius at infinity rho_inf,
+* ``generalized_alpha``: Chung & Hulbert, J. Appl. Mech. 60 (1993) 371, with that paper's
+  second-order conditions and optimal-dissipation parameters from the spectral radius at
+  infinity rho_inf,
   alpha_m = (2 rho_inf - 1)/(rho_inf + 1), alpha_f = rho_inf/(rho_inf + 1),
   gamma = 1/2 - alpha_m + alpha_f, beta = (gamma + 1/2)^2 / 4, in the form of Arnold &
-  Brüls, Multibody Syst. Dyn. 18 (2007) 185, eqs. (9)-(11), which enforces the nonlinear
-  EOM at t_{n+1} and carries the acceleration-like variable a (``ChainState.acc_aux``):
+  Brüls, Multibody Syst. Dyn. 18 (2007) 185, §2 (their "a" formulation), which enforces
+  the nonlinear EOM at t_{n+1} and carries the acceleration-like variable a
+  (``ChainState.acc_aux``):
   (1 - alpha_m) a_{n+1} + alpha_m a_n = (1 - alpha_f) qdd_{n+1} + alpha_f qdd_n,
   q_{n+1} = q_n + h qd_n + h^2 (1/2 - beta) a_n + h^2 beta a_{n+1},
   qd_{n+1} = qd_n + h (1 - gamma) a_n + h gamma a_{n+1}.
   Second order, unconditionally stable for linear systems, numerical damping of the
   high-frequency modes set by rho_inf (1 = none).
-* ``midpoint``: the implicit midpoint rule (Hairer, Lubich & Wanner, *Geometric Numerical
-  Integration*, 2nd ed., 2006, §II.1.1, eq. (1.7)) on y = (q, qd), with the load at the
-  midpoint taken as the mean of the loads at t_n and t_{n+1}. Second order, A-stable, no
+* ``midpoint``: the implicit midpoint rule y_{n+1} = y_n + h f((y_n + y_{n+1}) / 2), the
+  one-stage Gauss method (Hairer, Lubich & Wanner, *Geometric Numerical Integration*, 2nd
+  ed., 2006, §II.1.3), on y = (q, qd), with the load at the midpoint taken as the mean of
+  the loads at t_n and t_{n+1}. Second order, A-stable, no
   numerical damping.
 
 Both solve their implicit equation by Newton's method with a finite-difference Jacobian
