@@ -27,10 +27,11 @@ PROVISIONAL water model (until the panel method exists; used only to size ``e`` 
 estimate the in-water frequencies here, never by the twin itself):
 
 * Added mass by strip (slender-body) theory, Lighthill, J. Fluid Mech. 9 (1960) 305, and
-  Newman, *Marine Hydrodynamics* (1977) §4.15: a section of height b moving normal to its
-  plane carries rho pi (b/2)^2 per unit length; b = h on the bars, b = s (fin span) over
-  the fin chord. In joint coordinates M_a = sum_P w_P m_a(P) J_P J_P^T, with J_P the
-  Jacobian of the normal velocity of station P (:func:`strip_jacobian`).
+  Newman, *Marine Hydrodynamics* (1977) ch. 4 (2-D flat plate): a section of height b
+  moving normal to its plane carries rho pi (b/2)^2 per unit length; b = h on the bars,
+  b = s (fin span) over the fin chord. In joint coordinates
+  M_a = sum_P w_P m_a(P) J_P J_P^T, with J_P the Jacobian of the normal velocity of
+  station P (:func:`strip_jacobian`).
 * Damping by cross-flow (Morison) drag, force per length 1/2 rho C_D b |v_n| v_n with
   C_D = ``DRAG_COEFF`` = 2.0 (flat plate normal to a stream, Hoerner, *Fluid-Dynamic Drag*
   (1965) ch. 3). Oscillating plates at Keulegan-Carpenter numbers ~2 show larger C_D
