@@ -332,7 +332,7 @@ class Chain:
                 raise SimulationError(f"chain {name} became non-finite at t = {t1:.6f} s")
         return ChainState(t1, q1, v1, a1, aux1, force)
 
-    def _newton(self, residual, x0: np.ndarray, dq_dx: float, t1: float) -> np.ndarray:
+    def _newton(self, residual, x0: np.ndarray, dq_dx: float, t1: float, name: str) -> np.ndarray:
         """Solve residual(x) = 0 by Newton's method with a backtracking line search.
 
         The Jacobian is by forward differences (n is small), refreshed every iteration;
@@ -350,6 +350,8 @@ class Chain:
                 xk = x.copy()
                 xk[k] += eps
                 jac[:, k] = (residual(xk) - r) / eps
+            if not (np.all(np.isfinite(r)) and np.all(np.isfinite(jac))):
+                raise SimulationError(f"chain {name} became non-finite at t = {t1:.6f} s (Newton)")
             try:
                 dx = np.linalg.solve(jac, -r)
             except np.linalg.LinAlgError:
@@ -364,7 +366,7 @@ class Chain:
                     break
                 lam *= 0.5
             if not (np.all(np.isfinite(trial)) and np.all(np.isfinite(r_trial))):
-                raise SimulationError(f"chain Newton iterate became non-finite at t = {t1:.6f} s")
+                raise SimulationError(f"chain {name} became non-finite at t = {t1:.6f} s (Newton)")
             x, r = trial, r_trial
             if dq_dx * lam * float(np.max(np.abs(dx))) <= _NEWTON_TOL_RAD:
                 return x
@@ -389,7 +391,7 @@ class Chain:
             q1, v1, _ = unpack(x)
             return (self.mass_matrix(q1) + m_a) @ x - self._rhs(q1, v1, force)
 
-        x = self._newton(residual, a0, h * h * beta * aux_gain, t1)
+        x = self._newton(residual, a0, h * h * beta * aux_gain, t1, "qdd")
         q1, v1, aux1 = unpack(x)
         return q1, v1, x, aux1
 
@@ -402,7 +404,7 @@ class Chain:
             vm = 0.5 * (v0 + v1)
             return (self.mass_matrix(qm) + m_a) @ (v1 - v0) / h - self._rhs(qm, vm, f_mid)
 
-        v1 = self._newton(residual, v0 + h * s.qdd, 0.5 * h, t1)
+        v1 = self._newton(residual, v0 + h * s.qdd, 0.5 * h, t1, "qd")
         q1 = q0 + 0.5 * h * (v0 + v1)
         a1 = self._acceleration(q1, v1, force, m_a)
         return q1, v1, a1, a1.copy()
