@@ -355,7 +355,10 @@ class Chain:
             try:
                 dx = np.linalg.solve(jac, -r)
             except np.linalg.LinAlgError:
-                raise SimulationError(f"chain step singular at t = {t1:.6f} s") from None
+                raise SimulationError(
+                    f"chain {name} diverged at t = {t1:.6f} s (singular Newton Jacobian; "
+                    "loads too large or dt too long)"
+                ) from None
             norm0 = float(np.linalg.norm(r))
             lam = 1.0
             while True:

@@ -299,8 +299,12 @@ def test_bad_inputs_raise_clear_errors(cfg):
 def test_non_finite_state_raises_simulation_error(cfg):
     chain = make_chain(cfg)
     s = chain.initial_state()
-    with pytest.raises(SimulationError, match=r"chain qdd became non-finite at t = 0\.020000"):
+    with pytest.raises(
+        SimulationError, match=r"chain qdd (became non-finite|diverged) at t = 0\.020000"
+    ):
         chain.step(s, 0.0, q_ext=np.full(4, 1e308))
     mid = make_chain(cfg, integrator="midpoint")
-    with pytest.raises(SimulationError, match=r"chain qd became non-finite at t = 0\.020000"):
+    with pytest.raises(
+        SimulationError, match=r"chain qd (became non-finite|diverged) at t = 0\.020000"
+    ):
         mid.step(mid.initial_state(), 0.0, q_ext=np.full(4, 1e308))
