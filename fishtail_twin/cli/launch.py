@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from fishtail_twin.cli._common import add_config_argument, print_json
@@ -40,6 +41,11 @@ def run(args: argparse.Namespace) -> int:
         bar.n = min(t, bar.total)
         bar.refresh()
 
+    # Fast DDS logs to stdout from C++; with --json keep fd 1 for the JSON alone.
+    saved = os.dup(1) if args.json else None
+    if saved is not None:
+        sys.stdout.flush()
+        os.dup2(2, 1)
     try:
         result = launch_twin(
             args.config,
@@ -52,6 +58,9 @@ def run(args: argparse.Namespace) -> int:
         )
     finally:
         bar.close()
+        if saved is not None:
+            os.dup2(saved, 1)
+            os.close(saved)
     if args.json:
         print_json(result.to_json())
     else:

@@ -218,8 +218,15 @@ class TwinLaunch:
         from rclpy.signals import SignalHandlerOptions
 
         t0 = time.monotonic()
+        cleanup_fastdds_shm()  # segments of earlier killed processes (held ones are kept)
         self._install_signal_handlers()
-        os.environ.update({k: v for k, v in self.env.items() if k.startswith(("ROS_", "FAST"))})
+        os.environ.update(
+            {
+                k: v
+                for k, v in self.env.items()
+                if k.startswith(("ROS_", "FAST")) and k != "ROS_LOG_DIR"
+            }
+        )
         if self.record is not None:
             self._require_recorder()
         names = [] if self.composed else list(TWIN_NODES)

@@ -30,6 +30,11 @@ def run_node(make: Callable[[], Node], args: Sequence[str] | None = None) -> int
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        # A callback that was running when SIGINT shut the context down fails on its next
+        # publish ("context is invalid"): that is a clean stop, not a crash.
+        if node is None or rclpy.ok():
+            raise
     finally:
         if node is not None:
             node.destroy_node()

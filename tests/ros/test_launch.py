@@ -1,0 +1,56 @@
+"""Launcher supervision: a killed node is named and the launch fails; CLI errors."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+
+import pytest
+
+from fishtail_twin.ros.launch import TwinLaunch
+
+pytestmark = pytest.mark.ros
+
+
+@pytest.mark.parametrize("victim", ["hydro", "pump"])
+def test_killed_node_is_detected(victim, capfd):
+    killed = []
+
+    def kill_once(t: float) -> None:
+        if t >= 0.2 and not killed:
+            os.kill(twin.procs[victim].pid, signal.SIGKILL)
+            killed.append(t)
+
+    with TwinLaunch() as twin:
+        twin.start()
+        result = twin.run_until(60.0, on_progress=kill_once)
+    assert killed, "the run never reached t = 0.2 s"
+    assert not result.ok
+    assert result.failed_node == victim
+    assert result.nodes[victim].status == "died"
+    assert result.nodes[victim].exit_code == -signal.SIGKILL
+    others = [n for n in result.nodes if n != victim]
+    assert all(result.nodes[n].status in ("stopped", "killed") for n in others)
+    assert all(twin.procs[n].poll() is not None for n in result.nodes)
+    assert result.sim_time_s < 60.0
+    err = capfd.readouterr().err
+    assert f"node '{victim}' died" in err and "log lines" in err
+
+
+def test_launch_cli_json_and_bad_arguments():
+    cmd = [sys.executable, "-m", "fishtail_twin", "launch"]
+    proc = subprocess.run(
+        [*cmd, "--duration", "0.2", "--json"], capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    out = json.loads(proc.stdout)
+    for key in ("sim_time_s", "wall_time_s", "real_time_factor", "steps", "mean_thrust_N"):
+        assert key in out
+    assert out["steps"] == 10 and out["sim_time_s"] == pytest.approx(0.2, rel=1e-12)
+    assert set(out["nodes"]) == {"pump", "dynamics", "hydro"}
+    assert all(n["status"] == "stopped" and n["exit_code"] == 0 for n in out["nodes"].values())
+    bad = subprocess.run([*cmd, "--duration", "-1"], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "--duration" in bad.stderr and "Traceback" not in bad.stderr
