@@ -1,7 +1,7 @@
 # Unsteady source-doublet panel method with a free doublet wake.
 /fishtail/hydro:
   ros__parameters:
-    model: standin            # panel | standin (strip-theory stand-in, fishtail_twin.core.hydro.standin)
+    model: panel              # panel (3D panel method) | standin (strip-theory stand-in, core/hydro/standin.py)
     free_stream_speed_m_s: 0.0
     body_panels_axial: 10
     body_panels_around: 12

@@ -12,7 +12,8 @@ publishes, all stamped with that state's sim time:
   thrust N, force.y = side force N, torque.z = yaw moment about the body origin N*m);
 * ``hydro/link_wrenches/link_i``: force on link i and moment about its joint;
 * ``hydro/markers`` (at most ``markers_rate_hz`` in sim time): line lists of the tail and,
-  if the model offers ``marker_segments()``, of its panels and wake.
+  for the panel method, of its body panels and wake panels (``panel_vertices()``,
+  ``wake_vertices()``), for Foxglove's 3D panel.
 
 The model is chosen by ``model`` in ``hydro.yaml``: ``panel`` (the panel method) or
 ``standin`` (the strip-theory stand-in, :mod:`fishtail_twin.core.hydro.standin`).
@@ -35,7 +36,7 @@ from fishtail_twin.ros import convert, topics
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.spin import run_node
 
-__all__ = ["HydroNode", "tail_segments", "main"]
+__all__ = ["HydroNode", "tail_segments", "quad_edges", "main"]
 
 
 def tail_segments(kin: LinkKinematics) -> np.ndarray:
@@ -45,6 +46,12 @@ def tail_segments(kin: LinkKinematics) -> np.ndarray:
     seg[:, 0, :2] = pts[:-1]
     seg[:, 1, :2] = pts[1:]
     return seg
+
+
+def quad_edges(quads: np.ndarray) -> np.ndarray:
+    """The 4 edges of each quadrilateral (M, 4, 3) as (4 M, 2, 3) segments."""
+    q = np.asarray(quads, dtype=np.float64).reshape(-1, 4, 3)
+    return np.stack([q, np.roll(q, -1, axis=1)], axis=2).reshape(-1, 2, 3)
 
 
 class HydroNode(Node):
@@ -119,9 +126,10 @@ class HydroNode(Node):
 
     def _publish_markers(self, ns: int, kin: LinkKinematics) -> None:
         segments = {"tail": tail_segments(kin)}
-        extra = getattr(self.water, "marker_segments", None)
-        if callable(extra):
-            segments.update(extra())
+        for name in ("panel", "wake"):  # the panel method's meshes, if the model has them
+            corners = getattr(self.water, f"{name}_vertices", None)
+            if callable(corners):
+                segments[f"{name}s"] = quad_edges(corners())
         self._pub_markers.publish(convert.line_markers_msg(ns, segments))
 
 

@@ -500,6 +500,20 @@ class TwinLaunch:
             sel = [f for _, f in self._thrust]
         return sum(sel) / len(sel), [t0, t1]
 
+    @property
+    def node(self) -> Any:
+        """The launcher's own rclpy node (for graph queries and clients)."""
+        return self._node
+
+    def wait_for(self, condition: Callable[[], bool], timeout_s: float, what: str) -> None:
+        """Spin the launcher until ``condition()`` holds; SimulationError after the deadline."""
+        deadline = time.monotonic() + timeout_s
+        while not condition():
+            self._check_alive()
+            if not self.result.ok or time.monotonic() > deadline:
+                raise SimulationError(f"timed out after {timeout_s:g} s waiting for {what}")
+            self._executor.spin_once(timeout_sec=0.05)
+
     def set_parameters(self, node: str, values: dict[str, Any], timeout_s: float = 10.0) -> Any:
         """Set parameters of a twin node through its standard ``set_parameters`` service.
 
