@@ -189,6 +189,15 @@ class Chain:
         robot: geometry and materials.
         chain: springs, dampers, pressure-torque polynomial, time step and integrator.
 
+    Attributes:
+        n: number of joints (= links).
+        dt: configured time step, s.
+        lengths: bar lengths L_i, (n,), m.
+        inertia: mass properties of the links (:class:`LinkInertia`).
+        stiffness: K = diag(k), (n, n), N*m/rad.
+        damping: D = diag(d), (n, n), N*m*s/rad.
+        torque_coeffs: pressure-torque coefficients c, (n, order), N*m/Pa^m.
+
     Raises:
         ConfigError: if the chain and the robot disagree on the number of joints.
     """
@@ -413,8 +422,9 @@ class Chain:
         return q1, v1, a1, a1.copy()
 
     # ------------------------------------------------------------------ kinematics
-    def _points(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Absolute angles (n,) and joint positions (n + 1, 2), the last = end of bar N."""
+    def joint_positions(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Absolute link angles phi (n,), rad, and the joint positions (n + 1, 2), m, body
+        frame; row i is joint i (origin of link i), the last row the end of bar N."""
         phi = np.cumsum(q)
         r = np.zeros((self.n + 1, 2))
         r[1:] = -np.cumsum(self.lengths[:, None] * _unit(phi), axis=0)
@@ -426,7 +436,7 @@ class Chain:
         Joint i+1 = joint i - L_i u(phi_i); its velocity and acceleration are the time
         derivatives, -L_i omega_i u'(phi_i) and -L_i (alpha_i u'(phi_i) - omega_i^2 u(phi_i)).
         """
-        phi, r = self._points(state.q)
+        phi, r = self.joint_positions(state.q)
         w = np.cumsum(state.qd)
         al = np.cumsum(state.qdd)
         u, du = _unit(phi), _unit_deriv(phi)
@@ -504,7 +514,7 @@ class Chain:
 
     def tip_generalized_force(self, q: np.ndarray, tip_force: np.ndarray) -> np.ndarray:
         """Q of a body-frame force applied at the end of bar N, pose q, (n,), N*m."""
-        _, r = self._points(q)
+        _, r = self.joint_positions(q)
         d = r[-1] - r[:-1]
         return d[:, 0] * tip_force[1] - d[:, 1] * tip_force[0]
 
@@ -528,7 +538,7 @@ class Chain:
         q = np.linalg.solve(k, tau + self.tip_generalized_force(np.zeros(self.n), f))
         res = k @ q - tau - self.tip_generalized_force(q, f)
         for _ in range(100):
-            _, r = self._points(q)
+            _, r = self.joint_positions(q)
             # dQ_j/dq_k = -(r_end - r_max(j,k)) . F (a rotation dq_k moves r_end about r_k)
             jac = k + (r[-1] - r[jmax]) @ f
             dq = np.linalg.solve(jac, -res)

@@ -152,7 +152,7 @@ def strip_jacobian(chain: Chain, strips: StripModel, q: np.ndarray) -> np.ndarra
     v_n is the velocity of station P along its link's normal n_i = (-sin phi_i, cos phi_i);
     a rate qd_j turns P about joint j, v = qd_j z x (r_P - r_j), and n_i . (z x d) = u_i . d.
     """
-    phi, r = chain._points(np.asarray(q, dtype=float))
+    phi, r = chain.joint_positions(np.asarray(q, dtype=float))
     u = np.stack([np.cos(phi), np.sin(phi)], axis=-1)[strips.link]
     r_p = r[strips.link] + strips.x_local[:, None] * u
     d = r_p[:, None, :] - r[None, :-1, :]

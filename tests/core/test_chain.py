@@ -85,7 +85,7 @@ def test_small_tip_force_matches_cantilever_chain(cfg):
     q_ref = force * arm / np.diag(chain.stiffness)
     np.testing.assert_allclose(q, q_ref, rtol=1e-6)
     deflection = float(q_ref @ arm)  # tip deflection sum_j q_j a_j
-    _, r = chain._points(q)
+    _, r = chain.joint_positions(q)
     np.testing.assert_allclose(-r[-1, 1], deflection, rtol=1e-6)
 
 
@@ -107,7 +107,7 @@ def test_large_deflection_statics_self_consistent(cfg):
     q = chain.statics(2e5, tip_force=force)
     assert q.sum() > 0.3
     kin = chain.kinematics(chain.state(0.0, q, np.zeros(4)))
-    _, r = chain._points(q)
+    _, r = chain.joint_positions(q)
     link_f = np.zeros((4, 2))
     link_m = np.zeros(4)
     link_f[3] = force
