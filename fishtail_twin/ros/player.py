@@ -222,7 +222,7 @@ def play(
     """
     owns_context = not rclpy.ok()
     if owns_context:
-        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+        rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
     node = None
     try:
         with stop_on_signals(stop) as event:

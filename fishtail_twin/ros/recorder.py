@@ -282,7 +282,7 @@ def record(
         params["config_dir"] = str(config_dir)
     owns_context = not rclpy.ok()
     if owns_context:
-        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+        rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
     node = None
     try:
         with stop_on_signals(stop) as event:
