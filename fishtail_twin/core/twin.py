@@ -15,18 +15,21 @@ Coupling scheme (``coupling``):
 * ``"added_mass"`` (default): the hydro generalized force is split as
   Q_h = -M_a qdd + Q_rest. M_a (the panel method's added-mass matrix in joint coordinates)
   goes to the left-hand side of the structure, (M + M_a) qdd_{k+1} + ... = tau_p + Q_rest,
-  and only Q_rest = Q_h,k + M_a,k qdd_k is lagged: extrapolated to t_{k+1} as
-  2 Q_rest,k - Q_rest,k-1 (second order; plain one-step lagging costs 4-7 % in tip
-  amplitude and mean thrust at dt = 20 ms, the extrapolation 0.2 %, measured against the
-  strong scheme with the stand-in water model). This removes the added-mass
+  and only Q_rest = Q_h,k + M_a,k (qd_k - qd_{k-1})/dt is lagged (the backward difference
+  is the acceleration the panel method's dphi/dt sees; see :func:`structure_step`),
+  extrapolated to t_{k+1} as 2 Q_rest,k - Q_rest,k-1. Plain one-step lagging costs 4-7 %
+  in tip amplitude and mean thrust at dt = 20 ms against the strong scheme; removing the
+  added-mass part with qdd_k instead of the backward difference makes the extrapolation
+  diverge with the panel method (added-mass ratio ~6). This removes the added-mass
   instability of explicit partitioned coupling (Causin, Gerbeau & Nobile, CMAME 194
   (2005) 4506: lagged coupling is unconditionally unstable once the added-mass ratio
   exceeds a threshold of order 1, whatever dt).
 * ``"lagged"``: the naive explicit scheme, Q_h,k applied to step k -> k+1 with no added
   mass. Kept to show that it fails at the real density ratio.
-* ``"strong"``: sub-iterated to convergence (fixed point with Aitken relaxation, Kuettler &
-  Wall, Comput. Mech. 43 (2008) 61): the reference the added-mass scheme is checked
-  against. Each sub-iteration re-solves the water at t_{k+1} from a copy of its state.
+* ``"strong"``: the same split, with Q_rest sub-iterated to convergence at t_{k+1} (fixed
+  point with Aitken relaxation, Kuettler & Wall, Comput. Mech. 43 (2008) 61) instead of
+  extrapolated: the reference the added-mass scheme is checked against. Each
+  sub-iteration re-solves the water at t_{k+1} from a copy of its state.
 """
 
 from __future__ import annotations
@@ -53,6 +56,7 @@ __all__ = [
     "TwinRecord",
     "structure_step",
     "rest_force",
+    "CouplingMemory",
     "sim_time",
     "summarize",
 ]
@@ -65,6 +69,19 @@ def sim_time(step: int, dt_ns: int) -> float:
     return (step * dt_ns) * 1e-9
 
 
+@dataclass(frozen=True)
+class CouplingMemory:
+    """What the added-mass coupling carries from one step to the next.
+
+    Attributes:
+        qd: joint rates at t_k, rad/s (for the backward-difference acceleration).
+        rest: Q_rest of step k, N*m (for the extrapolation).
+    """
+
+    qd: np.ndarray
+    rest: np.ndarray
+
+
 def rest_force(loads: HydroLoads, qdd: np.ndarray) -> np.ndarray:
     """Q_rest = Q_h + M_a qdd: the hydro generalized force less its added-mass part, N*m."""
     return loads.joint_torques + loads.added_mass @ qdd
@@ -75,34 +92,41 @@ def structure_step(
     state: ChainState,
     pressure_pa: float,
     loads: HydroLoads | None,
-    previous_rest: np.ndarray | None = None,
+    memory: CouplingMemory | None = None,
     coupling: str = "added_mass",
     dt: float | None = None,
-) -> tuple[ChainState, np.ndarray | None]:
+) -> tuple[ChainState, CouplingMemory | None]:
     """Advance the chain one step under pressure and the hydro loads of the step's start.
+
+    The added-mass part of Q_h is taken out with the acceleration the water model sees: the
+    panel method's dphi/dt is a backward difference in time, so its added-mass reaction is
+    -M_a (qd_k - qd_{k-1}) / dt, not -M_a qdd_k. Removing it with that same difference
+    leaves a Q_rest that depends on positions and rates only, which is then extrapolated.
 
     Args:
         chain: the structure.
         state: chain state at t_k.
         pressure_pa: pump pressure at t_{k+1}, Pa.
         loads: hydro loads computed at t_k (None: no water).
-        previous_rest: Q_rest of step k-1 (None at the first step), for the extrapolation.
+        memory: what the previous step returned (None at the first step).
         coupling: ``"added_mass"`` or ``"lagged"`` (see the module docstring).
         dt: step, s (default: the chain's).
 
     Returns:
-        The chain state at t_{k+1} and Q_rest of step k (pass it back as
-        ``previous_rest`` next step); None without water or for ``"lagged"``.
+        The chain state at t_{k+1} and the memory to pass to the next step (None without
+        water or for ``"lagged"``).
     """
     if loads is None:
         return chain.step(state, pressure_pa, dt=dt), None
     if coupling == "lagged":
         return chain.step(state, pressure_pa, q_ext=loads.joint_torques, dt=dt), None
-    rest = rest_force(loads, state.qdd)
+    h = chain.dt if dt is None else dt
+    qdd_seen = (state.qd - memory.qd) / h if memory is not None else state.qdd
+    rest = rest_force(loads, qdd_seen)
     # Second-order extrapolation of Q_rest to t_{k+1}: Q(t_k+1) ~ 2 Q_k - Q_{k-1}.
-    predicted = rest if previous_rest is None else 2.0 * rest - previous_rest
+    predicted = rest if memory is None else 2.0 * rest - memory.rest
     new = chain.step(state, pressure_pa, q_ext=predicted, added_mass=loads.added_mass, dt=dt)
-    return new, rest
+    return new, CouplingMemory(state.qd.copy(), rest)
 
 
 @dataclass(frozen=True)
@@ -115,7 +139,7 @@ class TwinState:
         chain: chain state.
         loads: last hydro loads (at t_k), or None before the first solve.
         water: the water model itself (its wake), deep-copied on save.
-        rest: Q_rest of the previous step (added-mass coupling's extrapolation), or None.
+        memory: what the added-mass coupling carries to the next step, or None.
     """
 
     step: int
@@ -123,7 +147,7 @@ class TwinState:
     chain: ChainState
     loads: HydroLoads | None
     water: HydroModel | None
-    rest: np.ndarray | None = None
+    memory: CouplingMemory | None = None
 
 
 @dataclass
@@ -209,25 +233,27 @@ class Twin:
             _check_loads(loads, self.t)
         if self.coupling == "strong" and water is not None:
             chain1, water, loads1 = self._strong_step(s.chain, p1, water, loads)
-            rest = None
+            memory = None
         else:
-            chain1, rest = structure_step(
-                self.chain, s.chain, p1, loads, s.rest, self.coupling, dt=self.dt
+            chain1, memory = structure_step(
+                self.chain, s.chain, p1, loads, s.memory, self.coupling, dt=self.dt
             )
             _check_chain(chain1, t1)
             loads1 = None
             if water is not None:
                 loads1 = water.step(self.chain.kinematics(chain1))
                 _check_loads(loads1, t1)
-        self.state = TwinState(k1, pump.state, chain1, loads1, water, rest)
+        self.state = TwinState(k1, pump.state, chain1, loads1, water, memory)
         return self.state
 
     def _strong_step(self, chain0: ChainState, p1: float, water: HydroModel, loads0: HydroLoads):
         """Implicit (strongly coupled) step: the loads at t_{k+1} drive the step to t_{k+1}.
 
-        Fixed point on Q_rest = Q_h + M_a qdd (the hydro force less its added-mass part),
-        with M_a on the structure side as preconditioner and Aitken's dynamic relaxation.
-        The converged state satisfies the monolithic equations at t_{k+1}, whatever M_a is.
+        The same split as ``"added_mass"`` (M_a on the structure side with qdd_{k+1};
+        Q_rest with the backward-difference acceleration), but Q_rest is evaluated at
+        t_{k+1} by fixed-point sub-iterations with Aitken's dynamic relaxation instead of
+        being extrapolated from t_k and t_{k-1}. The two schemes differ only in the
+        partitioning error, which is what the comparison measures.
         """
         m_a = loads0.added_mass
         guess = rest_force(loads0, chain0.qdd)
@@ -238,7 +264,7 @@ class Twin:
             trial = copy.deepcopy(water)
             loads1 = trial.step(self.chain.kinematics(chain1))
             _check_loads(loads1, chain1.t)
-            r = rest_force(loads1, chain1.qdd) - guess
+            r = rest_force(loads1, (chain1.qd - chain0.qd) / self.dt) - guess
             scale = max(float(np.max(np.abs(loads1.joint_torques))), 1e-12)
             if float(np.max(np.abs(r))) <= self.strong_tol * scale:
                 return chain1, trial, loads1

@@ -21,7 +21,7 @@ def test_lagged_coupling_diverges_at_real_density_ratio(cfg):
     # Explicit coupling with the full added mass lagged one step: the added-mass ratio of
     # the default tail in water is > 1, so the iteration is unstable (Causin et al. 2005).
     twin = Twin(cfg, make_water(cfg, "standin"), coupling="lagged")
-    with pytest.raises(SimulationError, match="diverged|non-finite"):
+    with pytest.raises(SimulationError, match="diverged|non-finite|did not converge"):
         twin.run(2.0)
 
 

@@ -24,7 +24,10 @@ class HydroLoads:
     Attributes:
         t: time, s.
         joint_torques: generalized hydrodynamic forces Q_h on the joints, (N,), N*m. This is
-            the *full* load, including the added-mass reaction -M_a qdd.
+            the *full* load, including the added-mass reaction. Time-discretization
+            convention every model follows: that reaction is -M_a (qd_k - qd_{k-1}) / dt,
+            with the backward-difference acceleration that the panel method's dphi/dt
+            sees (first call: -M_a qdd_k). The coupling removes exactly that part.
         added_mass: added-mass matrix M_a in joint coordinates, (N, N), kg*m^2, for the
             current pose; the coupling moves M_a qdd to the structure side.
         force: total force on the fish (fore body + tail + fin), (3,), N.
