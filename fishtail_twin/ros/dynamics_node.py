@@ -36,7 +36,7 @@ from rclpy.node import Node
 from fishtail_twin.config import ChainConfig, RobotConfig, TopicsConfig, TwinConfig, load_config
 from fishtail_twin.core.chain import Chain
 from fishtail_twin.core.hydro.loads import HydroLoads
-from fishtail_twin.core.twin import structure_step
+from fishtail_twin.core.twin import CouplingMemory, structure_step
 from fishtail_twin.errors import ConfigError
 from fishtail_twin.ros import convert, topics
 from fishtail_twin.ros.params import ConfigParameters
@@ -70,7 +70,7 @@ class DynamicsNode(Node):
         self.state = self.chain.initial_state(0.0)
         self.k = 0
         self.pressure_pa = 0.0
-        self._rest: np.ndarray | None = None  # Q_rest of the previous step (extrapolation)
+        self._rest: CouplingMemory | None = None  # what structure_step carries to the next step
         self.run_until_ns: int | None = None
         self._pressure: dict[int, float] = {}
         self._torques: dict[int, np.ndarray] = {}
@@ -139,7 +139,7 @@ class DynamicsNode(Node):
             link_moments=np.zeros((n, 3)),
             power=0.0,
         )
-        # structure_step returns Q_rest of this step; it is fed back next step (extrapolation).
+        # structure_step returns the coupling memory (qd_k, Q_rest,k); fed back next step.
         self.state, self._rest = structure_step(
             self.chain, self.state, p1, loads, self._rest, dt=self.dt
         )
