@@ -105,7 +105,8 @@ def test_replay_clock_follows_log_times(ros, tmp_path):
     node = ros
     n = 40
     bag = write_test_bag(tmp_path / "c", n)
-    clocks = []
+    clocks, pressures = [], []
+    raw_subscription(node, "/fishtail/pump/pressure", TOPICS["/fishtail/pump/pressure"], pressures)
     node.create_subscription(
         Clock, "/clock", lambda m: clocks.append(m.clock.sec * 10**9 + m.clock.nanosec), 100
     )
@@ -113,11 +114,12 @@ def test_replay_clock_follows_log_times(ros, tmp_path):
         str(bag), "--clock", "-r", "2", "--start-offset", "0.1",
         "--topics", "/fishtail/pump/pressure", "--wait-for-subscribers", "15",
     )  # fmt: skip
-    spin_until(node, lambda: len(clocks) >= n - 10, proc)
+    spin_until(node, lambda: len(clocks) >= n - 10 and len(pressures) >= n - 10, proc)
     _, err = proc.communicate(timeout=10)
     assert proc.returncode == 0, err
     # start offset 0.1 s skips steps 0..9; one clock per remaining log time
     assert clocks == [round(i * 1e9 / RATE) for i in range(10, n)]
+    assert len(pressures) == n - 10
 
 
 def test_truncated_recording_plays_its_readable_part_then_exit_3(ros, tmp_path):
