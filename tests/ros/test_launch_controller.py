@@ -1,0 +1,99 @@
+"""examples/thrust_controller.py against the launched twin: the mean thrust converges.
+
+The twin runs with the strip-theory STAND-IN water model (``model: standin``), not the
+panel method: the controller needs ~16 simulated seconds, which the panel method (about
+40 ms per step here) would make a minute-long test. The controller logic does not depend
+on the water model.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from rclpy.serialization import deserialize_message
+
+from fishtail_twin.config import load_config
+from fishtail_twin.ros import convert
+from fishtail_twin.ros.env import ros_environment
+from fishtail_twin.ros.launch import TwinLaunch
+from fishtail_twin.ros.topics import message_class
+
+pytestmark = pytest.mark.ros
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "thrust_controller.py"
+TARGET_N = 0.012  # below the ~0.026 N the stand-in gives at the default 300 kPa
+
+
+@pytest.fixture
+def standin_config(tmp_path):
+    src = load_config().directory
+    dst = tmp_path / "config"
+    shutil.copytree(src, dst)
+    hydro = dst / "hydro.yaml"
+    hydro.write_text(hydro.read_text().replace("model: panel", "model: standin"))
+    assert load_config(dst).hydro.model == "standin"
+    return dst
+
+
+def cycle_means(payloads, period_s):
+    """Mean thrust of each whole cycle n (samples with n T < t <= (n + 1) T)."""
+    sums: dict[int, list[float]] = {}
+    for b in payloads:
+        ns, f, _ = convert.wrench_arrays(deserialize_message(b, message_class(T_WRENCH)))
+        if ns == 0:
+            continue
+        n = math.ceil(ns * 1e-9 / period_s - 1e-9) - 1
+        sums.setdefault(n, []).append(float(f[0]))
+    return {n: sum(v) / len(v) for n, v in sorted(sums.items())}
+
+
+T_WRENCH = load_config().topics.hydro_wrench
+
+
+def test_controller_converges_to_target_thrust(standin_config):
+    cfg = load_config(standin_config)
+    period = 1.0 / cfg.pump.frequency_hz
+    duration = 16 * period
+    with TwinLaunch(standin_config, collect=[cfg.topics.hydro_wrench.name]) as twin:
+        twin.start()
+        ctrl = subprocess.Popen(
+            [sys.executable, str(EXAMPLE), str(TARGET_N), "--config", str(standin_config)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            env=ros_environment(),
+        )
+        try:
+            # The launcher has 2 wrench subscriptions; the controller's makes 3.
+            twin.wait_for(
+                lambda: (
+                    twin.node.count_subscribers(cfg.topics.hydro_wrench.name) >= 3
+                    and twin.node.count_publishers(f"{cfg.topics.namespace}/pump/set_parameters")
+                    >= 0
+                ),
+                60.0,
+                "the controller",
+            )
+            result = twin.run_until(duration)
+        finally:
+            ctrl.terminate()
+            out, _ = ctrl.communicate(timeout=30)
+    assert result.ok, result.message
+    lines = [json.loads(s) for s in out.splitlines() if s.startswith("{")]
+    assert lines, out
+    amplitudes = [ln["amplitude_pa"] for ln in lines]
+    assert min(amplitudes) < cfg.pump.amplitude_pa  # it did command the pump
+    means = cycle_means(result.messages[cfg.topics.hydro_wrench.name], period)
+    # At the start (cycle 1, after the ramp) the thrust is far from the target...
+    assert means[1] > 1.5 * TARGET_N
+    # ...and the last two cycles are within 5 % of it (target from the command line).
+    print("cycle means", means, "amplitudes", amplitudes)
+    last = [means[n] for n in sorted(means)[-2:]]
+    for m in last:
+        assert m == pytest.approx(TARGET_N, rel=0.05), (str(list(means.values())), str(amplitudes))
