@@ -59,8 +59,8 @@ Time integration, fixed step h (``ChainConfig.integrator``):
   the loads at t_n and t_{n+1}. Second order, A-stable, no
   numerical damping.
 
-Both solve their implicit equation by Newton's method with a finite-difference Jacobian
-(n is small) and a backtracking line search, to a joint-angle increment below
+Both solve their implicit equation by Newton's method with the analytic tangent
+(:meth:`Chain.dynamics_terms`) and a backtracking line search, to a joint-angle increment below
 ``_NEWTON_TOL_RAD``. Measured (tests/core/test_chain.py): order 2.0 for both as dt is
 halved; driven from rest at 300 kPa, 1 Hz, the tip amplitude at dt = 20 ms is within 0.1 %
 of dt = 1 ms. Limitation: a start that puts a large amplitude into the highest mode
@@ -332,33 +332,61 @@ class Chain:
         force = self._load(pressure_pa, q_ext)
         m_a = self._added(added_mass)
         t1 = state.t + h
-        if self.config.integrator == "midpoint":
-            q1, v1, a1, aux1 = self._midpoint(state, force, m_a, h, t1)
-        else:
-            q1, v1, a1, aux1 = self._generalized_alpha(state, force, m_a, h, t1)
+        # a diverging step is detected and reported below, not by NumPy warnings
+        with np.errstate(over="ignore", invalid="ignore"):
+            if self.config.integrator == "midpoint":
+                q1, v1, a1, aux1 = self._midpoint(state, force, m_a, h, t1)
+            else:
+                q1, v1, a1, aux1 = self._generalized_alpha(state, force, m_a, h, t1)
         for name, v in (("q", q1), ("qd", v1), ("qdd", a1)):
             if not np.all(np.isfinite(v)):
                 raise SimulationError(f"chain {name} became non-finite at t = {t1:.6f} s")
         return ChainState(t1, q1, v1, a1, aux1, force)
 
-    def _newton(self, residual, x0: np.ndarray, dq_dx: float, t1: float, name: str) -> np.ndarray:
-        """Solve residual(x) = 0 by Newton's method with a backtracking line search.
+    def dynamics_terms(
+        self, q: np.ndarray, qd: np.ndarray, y: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """M(q), g = M(q) y + h(q, qd) and its tangents dg/dq, dg/dqd (for Newton).
 
-        The Jacobian is by forward differences (n is small), refreshed every iteration;
-        converged when the implied joint-angle increment dq_dx * max|dx| is below
-        ``_NEWTON_TOL_RAD``.
+        In absolute angles, with C_c = C cos(phi_j - phi_k), C_s = C sin(phi_j - phi_k),
+        y_phi = T y and w = T qd: (M_phi y_phi)_j = sum_k C_c,jk y_k + I_j y_j and
+        h_phi,j = sum_k C_s,jk w_k^2, so d/dphi_l gives
+        delta_jl sum_k (-C_s,jk y_k + C_c,jk w_k^2) + C_s,jl y_l - C_c,jl w_l^2, and
+        dh_phi/dw_l = 2 C_s,jl w_l; joint coordinates follow by T^T (.) T.
+
+        Returns:
+            (M (n, n), g (n,), dg/dq (n, n), dg/dqd (n, n)).
+        """
+        t = self._t
+        phi = t @ q
+        w = t @ qd
+        y_phi = t @ y
+        diff = phi[:, None] - phi[None, :]
+        cc = self._c * np.cos(diff)
+        cs = self._c * np.sin(diff)
+        m_phi = cc + np.diag(self.inertia.inertia_com)
+        w2 = w * w
+        g_phi = m_phi @ y_phi + cs @ w2
+        d_phi = cs * y_phi[None, :] - cc * w2[None, :]
+        d_phi[np.diag_indices(self.n)] += -cs @ y_phi + cc @ w2
+        return (
+            t.T @ m_phi @ t,
+            t.T @ g_phi,
+            t.T @ d_phi @ t,
+            t.T @ (2.0 * cs * w[None, :]) @ t,
+        )
+
+    def _newton(self, system, x0: np.ndarray, dq_dx: float, t1: float, name: str) -> np.ndarray:
+        """Solve r(x) = 0 by Newton's method with a backtracking line search.
+
+        ``system(x)`` returns (r, dr/dx) with the analytic tangent of
+        :meth:`dynamics_terms`. Converged when the implied joint-angle increment
+        dq_dx * max|dx| is below ``_NEWTON_TOL_RAD``.
         """
         x = x0.copy()
-        n = self.n
-        r = residual(x)
-        jac = np.empty((n, n))
-        dx = np.zeros(n)
+        r, jac = system(x)
+        dx = np.zeros(self.n)
         for _ in range(_NEWTON_MAX_ITER):
-            for k in range(n):
-                eps = 1e-7 * (1.0 + abs(x[k]))
-                xk = x.copy()
-                xk[k] += eps
-                jac[:, k] = (residual(xk) - r) / eps
             if not (np.all(np.isfinite(r)) and np.all(np.isfinite(jac))):
                 raise SimulationError(f"chain {name} became non-finite at t = {t1:.6f} s (Newton)")
             try:
@@ -372,14 +400,14 @@ class Chain:
             lam = 1.0
             while True:
                 trial = x + lam * dx
-                r_trial = residual(trial)
+                r_trial, jac_trial = system(trial)
                 norm = float(np.linalg.norm(r_trial))
                 if (math.isfinite(norm) and norm <= (1.0 - 1e-4 * lam) * norm0) or lam < 1e-3:
                     break
                 lam *= 0.5
-            if not (np.all(np.isfinite(trial)) and np.all(np.isfinite(r_trial))):
+            if not np.all(np.isfinite(trial)):
                 raise SimulationError(f"chain {name} became non-finite at t = {t1:.6f} s (Newton)")
-            x, r = trial, r_trial
+            x, r, jac = trial, r_trial, jac_trial
             if dq_dx * lam * float(np.max(np.abs(dx))) <= _NEWTON_TOL_RAD:
                 return x
         raise SimulationError(
@@ -394,29 +422,37 @@ class Chain:
         v_pred = v0 + h * (1.0 - gamma) * aux0
         aux_const = (af * a0 - am * aux0) / (1.0 - am)
         aux_gain = (1.0 - af) / (1.0 - am)
+        cq, cv = h * h * beta * aux_gain, h * gamma * aux_gain  # dq1/dx, dv1/dx
+        k, d = self.stiffness, self.damping
 
         def unpack(x):
             aux1 = aux_const + aux_gain * x
             return q_pred + h * h * beta * aux1, v_pred + h * gamma * aux1, aux1
 
-        def residual(x):
+        def system(x):
             q1, v1, _ = unpack(x)
-            return (self.mass_matrix(q1) + m_a) @ x - self._rhs(q1, v1, force)
+            m, g, g_q, g_v = self.dynamics_terms(q1, v1, x)
+            r = m_a @ x + g + k @ q1 + d @ v1 - force
+            return r, m + m_a + cq * (g_q + k) + cv * (g_v + d)
 
-        x = self._newton(residual, a0, h * h * beta * aux_gain, t1, "qdd")
+        x = self._newton(system, a0, cq, t1, "qdd")
         q1, v1, aux1 = unpack(x)
         return q1, v1, x, aux1
 
     def _midpoint(self, s: ChainState, force, m_a, h, t1):
         q0, v0 = s.q, s.qd
         f_mid = 0.5 * (s.force + force)
+        k, d = self.stiffness, self.damping
 
-        def residual(v1):
+        def system(v1):
             qm = q0 + 0.25 * h * (v0 + v1)
             vm = 0.5 * (v0 + v1)
-            return (self.mass_matrix(qm) + m_a) @ (v1 - v0) / h - self._rhs(qm, vm, f_mid)
+            y = (v1 - v0) / h
+            m, g, g_q, g_v = self.dynamics_terms(qm, vm, y)
+            r = m_a @ y + g + k @ qm + d @ vm - f_mid
+            return r, (m + m_a) / h + 0.25 * h * (g_q + k) + 0.5 * (g_v + d)
 
-        v1 = self._newton(residual, v0 + h * s.qdd, 0.5 * h, t1, "qd")
+        v1 = self._newton(system, v0 + h * s.qdd, 0.5 * h, t1, "qd")
         q1 = q0 + 0.5 * h * (v0 + v1)
         a1 = self._acceleration(q1, v1, force, m_a)
         return q1, v1, a1, a1.copy()

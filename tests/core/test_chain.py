@@ -199,6 +199,30 @@ def test_accurate_at_20ms_when_driven(cfg, integrator):
     np.testing.assert_allclose(amplitude(0.02), amplitude(0.001), rtol=2e-3)
 
 
+def test_newton_tangent_matches_finite_differences(cfg):
+    """dynamics_terms: g = M(q) y + h(q, qd) and its analytic tangents (central differences)."""
+    chain = make_chain(cfg)
+    rng = np.random.default_rng(11)
+    q, qd, y = rng.normal(0, 0.5, 4), rng.normal(0, 5, 4), rng.normal(0, 50, 4)
+    m, g, g_q, g_v = chain.dynamics_terms(q, qd, y)
+    np.testing.assert_allclose(m, chain.mass_matrix(q), rtol=1e-14)
+    np.testing.assert_allclose(g, m @ y + chain.velocity_terms(q, qd), rtol=1e-13)
+    eps = 1e-6
+    fd_q, fd_v = np.empty((4, 4)), np.empty((4, 4))
+    for k in range(4):
+        e = np.zeros(4)
+        e[k] = eps
+        fd_q[:, k] = (
+            chain.dynamics_terms(q + e, qd, y)[1] - chain.dynamics_terms(q - e, qd, y)[1]
+        ) / (2 * eps)
+        fd_v[:, k] = (
+            chain.dynamics_terms(q, qd + e, y)[1] - chain.dynamics_terms(q, qd - e, y)[1]
+        ) / (2 * eps)
+    scale = np.max(np.abs(fd_q))
+    np.testing.assert_allclose(g_q, fd_q, rtol=1e-6, atol=1e-8 * scale)  # O(eps^2) error
+    np.testing.assert_allclose(g_v, fd_v, rtol=1e-6, atol=1e-8 * np.max(np.abs(fd_v)))
+
+
 # ----------------------------------------------------------------------------- kinematics
 def test_generalized_forces_match_virtual_work(cfg):
     chain = make_chain(cfg)
