@@ -64,8 +64,9 @@ Both solve their implicit equation by Newton's method with the analytic tangent
 ``_NEWTON_TOL_RAD``. Measured (tests/core/test_chain.py): order 2.0 for both as dt is
 halved; driven from rest at 300 kPa, 1 Hz, the tip amplitude at dt = 20 ms is within 0.1 %
 of dt = 1 ms. Limitation: a start that puts a large amplitude into the highest mode
-(~100 Hz in air, e.g. q0 = (0.3, -0.2, 0.25, 0.4) rad released from rest) is beyond any
-step of 5 ms or more; Newton then stops with a SimulationError asking to reduce dt.
+(~100 Hz in air, e.g. q0 = (0.3, -0.2, 0.25, 0.4) rad released from rest, default damping)
+runs at dt = 5 ms but not at 20 ms: Newton then stops with a SimulationError asking to
+reduce dt.
 """
 
 from __future__ import annotations
