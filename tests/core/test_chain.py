@@ -30,8 +30,9 @@ def one_link_inertia(robot) -> float:
 
 
 # ----------------------------------------------------------------------------- linear
-def test_one_link_natural_frequency(one_link):
-    chain = one_link(integrator="midpoint")
+@pytest.mark.parametrize("integrator", ["midpoint", "generalized_alpha"])
+def test_one_link_natural_frequency(one_link, integrator):
+    chain = one_link(integrator=integrator)
     inertia = one_link_inertia(chain.robot)
     f_ref = math.sqrt(0.5 / inertia) / (2 * math.pi)  # sqrt(k/I), hand formula above
     np.testing.assert_allclose(chain.natural_frequencies()[0], f_ref, rtol=1e-12)
@@ -40,7 +41,8 @@ def test_one_link_natural_frequency(one_link):
         chain.natural_frequencies(np.array([[inertia]]))[0], f_ref / math.sqrt(2), rtol=1e-12
     )
     # time domain: free oscillation at 0.01 rad (nonlinearity nil for one link), period from
-    # upward zero crossings. Midpoint period error is (omega h)^2 / 12 (linear analysis).
+    # upward zero crossings. Both rules have an O((omega h)^2) period error: at omega h =
+    # 0.024 measured 1/period - f = -4.9e-5 f (midpoint), -5.1e-5 f (generalized-alpha).
     dt = 2e-4
     s = chain.state(0.0, [0.01], [0.0])
     crossings, prev = [], s.q[0]
