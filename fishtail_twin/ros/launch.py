@@ -118,7 +118,9 @@ class TwinLaunch:
         log_dir: where the node logs go (default: a new temp dir).
         startup_timeout_s: deadline for the graph to come up.
         stall_timeout_s: a run that makes no sim-time progress this long fails.
-        stop_timeout_s: time a node gets to exit on SIGINT before SIGKILL.
+        stop_timeout_s: time a node gets to exit on SIGINT before SIGKILL after another
+            node died (keeps the failure exit within 2 s).
+        shutdown_timeout_s: the same for a normal stop (end of run, Ctrl-C).
         echo: print a dead node's last log lines on stderr.
     """
 
@@ -136,6 +138,7 @@ class TwinLaunch:
         startup_timeout_s: float = 30.0,
         stall_timeout_s: float = 30.0,
         stop_timeout_s: float = 1.0,
+        shutdown_timeout_s: float = 5.0,
         echo: bool = True,
     ):
         if mode not in _MODES:
@@ -155,6 +158,7 @@ class TwinLaunch:
         self.startup_timeout_s = startup_timeout_s
         self.stall_timeout_s = stall_timeout_s
         self.stop_timeout_s = stop_timeout_s
+        self.shutdown_timeout_s = shutdown_timeout_s
         self.echo = echo
         self.env = ros_environment(domain_id)
         self.env["ROS_LOG_DIR"] = str(self.log_dir)
@@ -471,7 +475,7 @@ class TwinLaunch:
                 lines = _tail(self.result.nodes[name].log)
                 print(f"--- last {len(lines)} log lines of {name} ---", file=sys.stderr)
                 sys.stderr.writelines(lines)
-        self.stop()
+        self.stop(self.stop_timeout_s)
 
     def _summarize(self) -> None:
         r = self.result
@@ -562,15 +566,17 @@ class TwinLaunch:
         for sig in (signal.SIGINT, signal.SIGTERM):
             self._old_handlers[sig] = signal.signal(sig, handler)
 
-    def stop(self) -> LaunchResult:
-        """Stop every node (SIGINT, then SIGKILL), shut rclpy down; idempotent."""
+    def stop(self, timeout_s: float | None = None) -> LaunchResult:
+        """Stop every node (SIGINT, then SIGKILL after ``timeout_s``, default
+        ``shutdown_timeout_s``), shut rclpy down; idempotent."""
         for proc in self.procs.values():
             if proc.poll() is None:
                 try:
                     proc.send_signal(signal.SIGINT)
                 except ProcessLookupError:
                     pass
-        deadline = time.monotonic() + self.stop_timeout_s
+        grace = self.shutdown_timeout_s if timeout_s is None else timeout_s
+        deadline = time.monotonic() + grace
         killed = False
         for name, proc in self.procs.items():
             st = self.result.nodes[name]
