@@ -47,6 +47,18 @@ class BagMessage:
     sequence: int
     data: bytes
 
+    @classmethod
+    def from_record(cls, channel: Channel, schema: Schema | None, msg: Message) -> BagMessage:
+        """From the MCAP records of one message."""
+        return cls(
+            topic=channel.topic,
+            type=schema.name if schema else "",
+            log_time_ns=msg.log_time,
+            publish_time_ns=msg.publish_time,
+            sequence=msg.sequence,
+            data=msg.data,
+        )
+
 
 @dataclass
 class TopicInfo:
@@ -265,14 +277,7 @@ class BagReader:
                     size = file.stat().st_size
                     self._note(Damage(str(file), fh.tell(), size, str(exc) or type(exc).__name__))
                     return
-                yield BagMessage(
-                    topic=channel.topic,
-                    type=schema.name if schema else "",
-                    log_time_ns=msg.log_time,
-                    publish_time_ns=msg.publish_time,
-                    sequence=msg.sequence,
-                    data=msg.data,
-                )
+                yield BagMessage.from_record(channel, schema, msg)
 
     def _salvaged_messages(
         self, file: Path, wanted: set[str] | None, start_ns: int | None
@@ -286,15 +291,7 @@ class BagReader:
                 continue
             if start_ns is not None and rec.log_time < start_ns:
                 continue
-            schema = salvage.schemas.get(channel.schema_id)
-            yield BagMessage(
-                topic=channel.topic,
-                type=schema.name if schema else "",
-                log_time_ns=rec.log_time,
-                publish_time_ns=rec.publish_time,
-                sequence=rec.sequence,
-                data=rec.data,
-            )
+            yield BagMessage.from_record(channel, salvage.schemas.get(channel.schema_id), rec)
         self._note(salvage.damage)
 
     def raise_if_damaged(self, done: str = "") -> None:
