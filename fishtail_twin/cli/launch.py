@@ -41,6 +41,14 @@ def run(args: argparse.Namespace) -> int:
         bar.n = min(t, bar.total)
         bar.refresh()
 
+    def started(result) -> None:
+        print(
+            f"fishtail-twin launch: graph up in {result.startup_s:.2f} s, sim time running "
+            f"({result.mode}{', composed' if result.composed else ''})",
+            file=sys.stderr,
+            flush=True,
+        )
+
     # Fast DDS logs to stdout from C++; with --json keep fd 1 for the JSON alone.
     saved = os.dup(1) if args.json else None
     if saved is not None:
@@ -55,6 +63,7 @@ def run(args: argparse.Namespace) -> int:
             record=args.record,
             domain_id=args.domain_id,
             on_progress=progress,
+            on_start=started,
         )
     finally:
         bar.close()

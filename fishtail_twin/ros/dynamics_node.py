@@ -3,10 +3,10 @@
 Lockstep handshake (one step in flight; every message stamped with sim time; topics from
 ``topics.yaml``, reliable + transient_local so a late match never loses the step in flight):
 
-1. with state_k at t_k it publishes ``joint_states`` (q rad, qd rad/s, effort = pressure
-   torque tau_p(p_k) N*m), ``link_poses``, ``joint_accelerations`` (qdd rad/s^2 as a stamped
-   array, exact float t_k in data[0]; see :mod:`fishtail_twin.ros.convert`) and then, if
-   t_{k+1} <= the run limit, ``/clock`` = t_{k+1};
+1. with state_k at t_k it publishes ``joint_accelerations`` (qdd rad/s^2 as a stamped
+   array, exact float t_k in data[0]; see :mod:`fishtail_twin.ros.convert`),
+   ``joint_states`` (q rad, qd rad/s, effort = pressure torque tau_p(p_k) N*m), then, if
+   t_{k+1} <= the run limit, ``/clock`` = t_{k+1}, and last ``link_poses``;
 2. the pump answers the clock with p_{k+1} (stamp t_{k+1}); the hydro node answers the
    joint state with loads_k: ``hydro/joint_torques`` (effort = Q_h, stamp t_k) and
    ``hydro/added_mass`` (M_a, stamped array with t_k);
@@ -176,14 +176,14 @@ class DynamicsNode(Node):
     def _publish_state(self) -> None:
         ns = self.k * self.dt_ns
         s = self.state
-        kin = self.chain.kinematics(s)
+        # What the next solve waits for goes out first: the hydro inputs, then the clock.
+        self._pub_qdd.publish(convert.stamped_array_msg(s.t, s.qdd, ["joint"]))
         self._pub_js.publish(
             convert.joint_state_msg(ns, s.q, s.qd, self.chain.pressure_torque(self.pressure_pa))
         )
-        self._pub_poses.publish(convert.link_poses_msg(ns, kin))
-        self._pub_qdd.publish(convert.stamped_array_msg(s.t, s.qdd, ["joint"]))
         self._published_ns = ns
         self._request_next()
+        self._pub_poses.publish(convert.link_poses_msg(ns, self.chain.kinematics(s)))
 
     def _request_next(self) -> None:
         """Publish /clock = t_{k+1} once, if the run limit allows it."""

@@ -8,7 +8,7 @@ this process on one SingleThreadedExecutor (``composed=True``). It then:
    publisher and subscriber, and the launcher's own subscriptions matched; no fixed
    sleeps, only ``spin_once`` with a deadline;
 2. starts sim time by publishing ``run_until`` (the dynamics node advances it, lockstep or
-   real time) and follows the run on ``joint_states`` and ``hydro/wrench``;
+   real time) and follows the run on ``hydro/wrench`` (the last message of each step);
 3. ends at ``duration_s`` of sim time, on SIGINT/SIGTERM (forwarded to the nodes as
    SIGINT), or when a node dies: it names the node, prints its last log lines, stops the
    others (SIGINT, then SIGKILL after ``stop_timeout_s``) and returns a failed result.
@@ -306,22 +306,21 @@ class TwinLaunch:
         from fishtail_twin.ros import convert, topics
 
         t = self.cfg.topics
-        node = Node("launcher", namespace=t.namespace, context=self._ctx)
+        # Internal node: no parameter services (a smaller wait set each spin).
+        node = Node(
+            "launcher", namespace=t.namespace, context=self._ctx, start_parameter_services=False
+        )
         self._node = node
         self._executor.add_node(node)
         self._run_pub = topics.publisher(node, t.run_until)
 
-        def on_js(msg: Any) -> None:
-            self._last_ns = max(self._last_ns, convert.time_to_ns(msg.header.stamp))
-
         def on_wrench(msg: Any) -> None:
+            # The wrench of state k is the last message of step k: it tracks progress too.
             ns, f, _ = convert.wrench_arrays(msg)
             self._thrust.append((ns, float(f[0])))
+            self._last_ns = max(self._last_ns, ns)
 
-        self._subs = [
-            topics.subscription(node, t.joint_states, on_js),
-            topics.subscription(node, t.hydro_wrench, on_wrench),
-        ]
+        self._subs = [topics.subscription(node, t.hydro_wrench, on_wrench)]
         specs = {s.name: s for s in self._topic_specs()}
         for name in self.collect:
             if name not in specs:
@@ -430,7 +429,7 @@ class TwinLaunch:
             elif time.monotonic() - last_change > self.stall_timeout_s:
                 self._fail(None, f"no sim-time progress for {self.stall_timeout_s:g} s")
                 break
-            if self._last_ns >= target_ns and self._thrust and self._thrust[-1][0] >= target_ns:
+            if self._last_ns >= target_ns:
                 self._drain()
                 break
         self._summarize()
@@ -623,13 +622,16 @@ def launch_twin(
     node_args: dict[str, Sequence[str]] | None = None,
     collect: Sequence[str] = (),
     on_progress: Callable[[float], None] | None = None,
+    on_start: Callable[[LaunchResult], None] | None = None,
     **options: Any,
 ) -> LaunchResult:
     """Launch the twin, run ``duration_s`` of sim time, stop it and return the summary.
 
     A node that dies gives ``result.ok = False`` with ``result.failed_node`` set (its last
-    log lines are printed on stderr); SIGINT/SIGTERM give ``result.interrupted``. See
-    :class:`TwinLaunch` for the arguments (``options`` are passed on to it).
+    log lines are printed on stderr); SIGINT/SIGTERM give ``result.interrupted``.
+    ``on_start(result)`` is called once the graph is up, just before sim time starts;
+    ``on_progress(t)`` as sim time advances. See :class:`TwinLaunch` for the other
+    arguments (``options`` are passed on to it).
     """
     with TwinLaunch(
         config_dir,
@@ -650,6 +652,8 @@ def launch_twin(
                 twin.stop()
             return twin.result
         if twin.result.ok:
+            if on_start is not None:
+                on_start(twin.result)
             twin.run_until(duration_s, on_progress)
         twin.stop()
         return twin.result

@@ -54,3 +54,26 @@ def test_launch_cli_json_and_bad_arguments():
     assert all(n["status"] == "stopped" and n["exit_code"] == 0 for n in out["nodes"].values())
     bad = subprocess.run([*cmd, "--duration", "-1"], capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "--duration" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_sigint_stops_every_node_cleanly():
+    """Ctrl-C on the launcher is forwarded: every node exits 0, the launcher exits 130."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "fishtail_twin", "launch", "--duration", "600", "--json"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    # The launcher says on stderr when sim time starts; readline blocks until then.
+    seen = []
+    for line in proc.stderr:
+        seen.append(line)
+        if "sim time running" in line:
+            break
+    assert proc.poll() is None, "".join(seen)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    result = json.loads(out)
+    assert result["interrupted"] and result["sim_time_s"] < 600
+    assert all(n["status"] == "stopped" and n["exit_code"] == 0 for n in result["nodes"].values())
