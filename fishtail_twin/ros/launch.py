@@ -81,6 +81,8 @@ class LaunchResult:
     ok: bool = True
     failed_node: str | None = None
     interrupted: bool = False
+    #: real-time mode: largest lag of sim time behind the wall clock seen, s.
+    max_lag_s: float = 0.0
     message: str = ""
     nodes: dict[str, NodeStatus] = field(default_factory=dict)
     #: raw CDR payloads per collected topic name (``collect=``), in arrival order.
@@ -170,6 +172,7 @@ class TwinLaunch:
         self._inproc: list[Any] = []
         self._last_ns = -1
         self._collected = 0
+        self._lag_warned = -1e9
         self._thrust: list[tuple[int, float]] = []
         self._signal = 0
         self._old_handlers: dict[int, Any] = {}
@@ -424,6 +427,8 @@ class TwinLaunch:
             self._spin_once()
             if self._last_ns != last_seen:
                 last_seen, last_change = self._last_ns, time.monotonic()
+                if self.mode == "realtime":
+                    self._check_lag(last_change)
                 if on_progress is not None:
                     on_progress(self._last_ns * 1e-9)
             elif time.monotonic() - last_change > self.stall_timeout_s:
@@ -434,6 +439,20 @@ class TwinLaunch:
                 break
         self._summarize()
         return self.result
+
+    def _check_lag(self, now: float) -> None:
+        """Real time: how far sim time is behind the wall clock; warn at most once a second."""
+        lag = (now - self._t_run0) - self._last_ns * 1e-9
+        self.result.max_lag_s = max(self.result.max_lag_s, lag)
+        if lag > 2.0 * self.cfg.chain.dt_s and now - self._lag_warned >= 1.0:
+            self._lag_warned = now
+            if self.echo:
+                print(
+                    f"fishtail-twin launch: warning: real-time mode is {lag:.3f} s behind the "
+                    f"wall clock at t = {self._last_ns * 1e-9:.2f} s (the physics is too slow)",
+                    file=sys.stderr,
+                    flush=True,
+                )
 
     def _drain(self) -> None:
         """Take what the collect subscriptions still have in flight: spin until two
