@@ -23,6 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--max-bag-size", type=int, metavar="BYTES", help="split past this size")
     parser.add_argument("--max-bag-duration", type=float, metavar="S", help="split past this span")
     parser.add_argument("--time-source", choices=RECORDER_TIME_SOURCES, help="log time clock")
+    parser.add_argument("--node-name", default="recorder", help="recorder node name")
     parser.add_argument("--duration", type=float, metavar="S", help="stop after S wall seconds")
     parser.add_argument("--json", action="store_true", help="print a JSON summary at the end")
     add_config_argument(parser)
@@ -46,6 +47,7 @@ def run(args: argparse.Namespace) -> int:
         all_topics=args.all,
         duration_s=args.duration,
         config_dir=args.config,
+        node_name=args.node_name,
         **{k: v for k, v in options.items() if v is not None},
     )
     if args.json:

@@ -262,6 +262,7 @@ def record(
     duration_s: float | None = None,
     config_dir: str | None = None,
     stop: threading.Event | None = None,
+    node_name: str = "recorder",
     **options: Any,
 ) -> dict[str, Any]:
     """Record until SIGINT/SIGTERM (or ``stop``, or ``duration_s``); the Python API.
@@ -272,6 +273,7 @@ def record(
         duration_s: wall-clock limit, s (None = until stopped).
         config_dir: params-file directory.
         stop: an event that ends the recording when set.
+        node_name: name of the recorder node (namespace ``/fishtail``).
         **options: RecorderConfig fields (``chunk_size_bytes``, ``compression``, ...).
 
     Returns:
@@ -286,7 +288,7 @@ def record(
     node = None
     try:
         with stop_on_signals(stop) as event:
-            node = Recorder(**params)
+            node = Recorder(node_name=node_name, **params)
             try:
                 spin_recorder(node, event, duration_s)
             finally:

@@ -3,9 +3,10 @@
 Publishes ``--count`` messages on each of three twin topics at ``--rate`` Hz:
 FluidPressure (fluid_pressure = 1000 i Pa), JointState (4 joints, non-empty position,
 velocity and effort: position[j] = i + j/10) and WrenchStamped (force.x = i / 1000), all
-stamped with the fake sim time i / rate s. It waits (with a deadline) until every
-publisher is matched by ``--subscribers`` subscriptions, and at the end until every
-message is acknowledged, then prints ``{"sent": N}`` as one JSON line.
+stamped with the fake sim time i / rate s. It waits (with a deadline) until every topic
+has a subscription (of the node ``--subscriber-node``, if given: another session sharing
+the domain must not start it early), and at the end until every message is acknowledged,
+then prints ``{"sent": N}`` as one JSON line.
 """
 
 from __future__ import annotations
@@ -54,7 +55,7 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--count", type=int, default=100)
     ap.add_argument("--rate", type=float, default=200.0)
-    ap.add_argument("--subscribers", type=int, default=1)
+    ap.add_argument("--subscriber-node", default="", help="wait for this node's subscriptions")
     ap.add_argument("--timeout", type=float, default=15.0)
     args = ap.parse_args()
     rclpy.init()
@@ -62,7 +63,14 @@ def main() -> int:
     qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
     pubs = {t: node.create_publisher(cls, t, qos) for t, cls in TOPICS.items()}
     deadline = time.monotonic() + args.timeout
-    while any(p.get_subscription_count() < args.subscribers for p in pubs.values()):
+
+    def matched(topic: str) -> bool:
+        if not args.subscriber_node:
+            return pubs[topic].get_subscription_count() > 0
+        infos = node.get_subscriptions_info_by_topic(topic)
+        return any(i.node_name == args.subscriber_node for i in infos)
+
+    while not all(matched(t) for t in pubs):
         if time.monotonic() > deadline:
             print("publisher: no subscriber matched", file=sys.stderr)
             return 1

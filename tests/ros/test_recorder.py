@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import resource
 import signal
 import subprocess
 import sys
@@ -32,16 +34,19 @@ pytestmark = pytest.mark.ros
 PUBLISHER = str(Path(__file__).with_name("bag_publisher.py"))
 TOPICS = ["/fishtail/hydro/wrench", "/fishtail/joint_states", "/fishtail/pump/pressure"]
 TS = get_typestore(Stores.ROS2_JAZZY)
+NODE = f"test_recorder_{os.getpid()}"  # the publisher waits for this node's subscriptions
 
 
-def start_recorder(bag: Path, *extra: str) -> subprocess.Popen:
-    cmd = [sys.executable, "-m", "fishtail_twin", "record", "-o", str(bag), "-a", *extra]
-    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+def start_recorder(bag: Path, *extra: str, **popen) -> subprocess.Popen:
+    cmd = [sys.executable, "-m", "fishtail_twin", "record", "-o", str(bag), *extra]
+    cmd += ["--node-name", NODE]
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen)
 
 
 def publish(count: int, rate: float = 150.0) -> None:
     out = subprocess.run(
-        [sys.executable, PUBLISHER, "--count", str(count), "--rate", str(rate)],
+        [sys.executable, PUBLISHER, "--count", str(count), "--rate", str(rate)]
+        + ["--subscriber-node", NODE],
         capture_output=True,
         text=True,
         timeout=60,
@@ -50,10 +55,14 @@ def publish(count: int, rate: float = 150.0) -> None:
     assert json.loads(out.stdout.strip().splitlines()[-1]) == {"sent": count}
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
-def test_clean_stop_keeps_every_message_and_three_readers_agree(tmp_path, sig):
+@pytest.mark.parametrize(
+    ("sig", "selection"),
+    [(signal.SIGINT, ["-a"]), (signal.SIGTERM, ["--topics", *TOPICS])],
+    ids=["SIGINT-all", "SIGTERM-named"],
+)
+def test_clean_stop_keeps_every_message_and_three_readers_agree(tmp_path, sig, selection):
     bag, n, rate = tmp_path / "run", 150, 150.0
-    rec = start_recorder(bag, "--chunk-size", "4096")
+    rec = start_recorder(bag, *selection, "--chunk-size", "4096")
     try:
         publish(n, rate)
         rec.send_signal(sig)
@@ -95,7 +104,7 @@ def test_clean_stop_keeps_every_message_and_three_readers_agree(tmp_path, sig):
 
 def test_sigkill_loses_at_most_the_open_chunk_and_recover_indexes_the_rest(tmp_path):
     bag, n, chunk = tmp_path / "killed", 300, 4096
-    rec = start_recorder(bag, "--chunk-size", str(chunk))
+    rec = start_recorder(bag, "-a", "--chunk-size", str(chunk))
     try:
         publish(n, 200.0)
         total = 3 * n
@@ -143,3 +152,30 @@ def test_unwritable_output_fails_at_start_up(tmp_path):
     assert out.returncode == 2
     assert "cannot create the bag directory: Not a directory" in out.stderr
     assert "Traceback" not in out.stderr
+
+
+def test_full_disk_stops_the_recorder_at_once_with_a_clear_error(tmp_path):
+    # RLIMIT_FSIZE (64 KiB) makes write() fail with EFBIG, as a full disk fails with
+    # ENOSPC; both are the same OSError path in the writer.
+    def limit():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (65536, 65536))
+
+    rec = start_recorder(
+        tmp_path / "full", "-a", "--chunk-size", "4096", "--compression", "none", preexec_fn=limit
+    )
+    pub = subprocess.Popen(
+        [sys.executable, PUBLISHER, "--count", "400", "--rate", "200", "--subscriber-node", NODE],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        _, err = rec.communicate(timeout=30)  # it must stop by itself
+    finally:
+        for p in (rec, pub):
+            if p.poll() is None:
+                p.kill()
+        pub.wait(timeout=10)
+    assert rec.returncode == 1, err
+    last = err.strip().splitlines()[-1]
+    assert last.startswith("fishtail-twin record: error: ") and "write failed" in last
+    assert "File too large" in last and "Traceback" not in err
