@@ -49,9 +49,24 @@ def tail_segments(kin: LinkKinematics) -> np.ndarray:
 
 
 def quad_edges(quads: np.ndarray) -> np.ndarray:
-    """The 4 edges of each quadrilateral (M, 4, 3) as (4 M, 2, 3) segments."""
+    """The edges of quadrilaterals (M, 4, 3) as (E, 2, 3) segments, each shared edge once.
+
+    Neighbouring panels share edges; drawing each once halves the marker's points (the
+    message is built point by point in Python, the costly part). Edges are matched on
+    their end points rounded to 1e-9 m.
+    """
     q = np.asarray(quads, dtype=np.float64).reshape(-1, 4, 3)
-    return np.stack([q, np.roll(q, -1, axis=1)], axis=2).reshape(-1, 2, 3)
+    seg = np.stack([q, np.roll(q, -1, axis=1)], axis=2).reshape(-1, 2, 3)
+    if seg.shape[0] == 0:
+        return seg
+    key = np.round(seg * 1e9).astype(np.int64)
+    a, b = key[:, 0], key[:, 1]
+    rows = np.arange(key.shape[0])
+    first = np.argmax(a != b, axis=1)  # first coordinate where the end points differ
+    a_first = (a[rows, first] < b[rows, first])[:, None]
+    lo, hi = np.where(a_first, a, b), np.where(a_first, b, a)
+    _, idx = np.unique(np.hstack([lo, hi]), axis=0, return_index=True)
+    return seg[np.sort(idx)]
 
 
 class HydroNode(Node):

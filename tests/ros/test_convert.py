@@ -80,3 +80,19 @@ def test_line_markers():
     out = convert.line_markers_msg(9, {"tail": seg, "wake": seg[:1]})
     assert [m.ns for m in out.markers] == ["tail", "wake"]
     assert len(out.markers[0].points) == 6 and len(out.markers[1].points) == 2
+
+
+def test_quad_edges_draw_shared_edges_once():
+    from fishtail_twin.ros.hydro_node import quad_edges
+
+    # Two unit squares side by side: 8 edges, of which x = 1 is shared -> 7 drawn.
+    quads = np.array(
+        [
+            [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]],
+            [[1, 0, 0], [2, 0, 0], [2, 1, 0], [1, 1, 0]],
+        ],
+        dtype=float,
+    )
+    edges = quad_edges(quads)
+    assert edges.shape == (7, 2, 3)
+    assert quad_edges(np.zeros((0, 4, 3))).shape == (0, 2, 3)

@@ -37,6 +37,7 @@ COLLECT = [
     T.hydro_joint_torques.name,
     T.hydro_added_mass.name,
     T.clock.name,
+    T.hydro_markers.name,
 ]
 
 
@@ -94,6 +95,17 @@ def test_message_contents_and_units(run1):
     assert m_a.shape == (CFG.robot.n_links,) * 2
     np.testing.assert_allclose(m_a, m_a.T, rtol=1e-12, atol=1e-18)
     assert np.all(np.linalg.eigvalsh(m_a) > 0)
+    # Markers at markers_rate_hz in sim time: the tail, plus panels and wake for the panel
+    # method; every marker is stamped with the step it shows.
+    markers = decode(run1, T.hydro_markers)
+    period_ns = int(round(1e9 / T.markers_rate_hz))
+    assert [convert.time_to_ns(m.markers[0].header.stamp) for m in markers] == list(
+        range(0, STEPS * DT_NS + 1, period_ns)
+    )
+    names = {mk.ns for mk in markers[-1].markers}
+    assert "tail" in names
+    if CFG.hydro.model == "panel":
+        assert {"panels", "wakes"} <= names
     clocks = decode(run1, T.clock)
     assert convert.time_to_ns(clocks[-1].clock) == STEPS * DT_NS
     assert run1.steps == STEPS and run1.sim_time_s == pytest.approx(DURATION, rel=1e-12)
@@ -121,8 +133,13 @@ def test_lockstep_runs_are_bit_identical(run1):
         assert r2.messages[name] == run1.messages[name], name
 
 
-@pytest.mark.parametrize("kwargs", [{"composed": True}, {"mode": "realtime"}])
-def test_composed_and_realtime_give_the_same_payloads(run1, kwargs):
+SIM_TIME = {n: ["-p", "use_sim_time:=true"] for n in ("pump", "dynamics", "hydro")}
+
+
+@pytest.mark.parametrize(
+    "kwargs", [{"composed": True}, {"mode": "realtime"}, {"node_args": SIM_TIME}]
+)
+def test_composed_realtime_and_sim_time_give_the_same_payloads(run1, kwargs):
     names = [T.joint_states.name, T.hydro_wrench.name]
     short = int(round(0.3e9)) // DT_NS
     r = launch_twin(duration_s=short * DT_NS * 1e-9, collect=names, **kwargs)
