@@ -160,8 +160,7 @@ def run(quick: bool) -> str:
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))  # not the users' 0
     seconds = 2.0 if quick else 5.0
-    rates = [500.0, 1000.0, 2000.0, 4000.0] if quick else [500.0, 1000.0, 2000.0, 3000.0, 4000.0,
-                                                           6000.0]  # fmt: skip
+    rates = [1000.0, 2000.0, 4000.0] if quick else [1000.0, 2000.0, 4000.0, 6000.0, 8000.0, 12000.0]
     rows = []
     with tempfile.TemporaryDirectory(prefix="fishtail_bench_rec_") as tmp:
         work = Path(tmp)
