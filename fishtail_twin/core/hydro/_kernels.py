@@ -56,6 +56,7 @@ __all__ = [
     "doublet_potential",
     "source_velocity",
     "doublet_velocity",
+    "segment_velocity",
     "surface_gradient",
 ]
 
@@ -176,6 +177,7 @@ def influence_matrices(
     points: np.ndarray,
     self_panels: bool,
     far_ratio: float,
+    groups: np.ndarray,
     out_src: np.ndarray,
     out_dbl: np.ndarray,
 ) -> None:
@@ -188,12 +190,19 @@ def influence_matrices(
         self_panels: points[i] is panel i's collocation point (centroid), approached from
             inside (K&P §12.5): the doublet self-influence is then +1/2.
         far_ratio: point approximations beyond far_ratio x panel diameter.
+        groups: (Np,) int64 rigid group of each panel; with ``self_panels``, entries (i, j)
+            with groups[i] == groups[j] >= 0 are left untouched (they do not change under
+            the group's rigid motion, so a caller may keep them from an earlier call).
+            Pass all -1 to fill everything.
         out_src: (M, Np) potential per unit source strength, m.
         out_dbl: (M, Np) potential per unit doublet strength, 1.
     """
     for i in prange(points.shape[0]):
         px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        gi = groups[i] if self_panels else -1
         for j in range(corners.shape[0]):
+            if gi >= 0 and groups[j] == gi:
+                continue
             pd = pdata[j]
             dx, dy, dz = px - pd[0], py - pd[1], pz - pd[2]
             r = math.sqrt(dx * dx + dy * dy + dz * dz)
@@ -365,14 +374,60 @@ def doublet_velocity(
         out[i, 0], out[i, 1], out[i, 2] = ux, uy, uz
 
 
+@njit(cache=True, parallel=True)
+def segment_velocity(
+    ends: np.ndarray, gamma: np.ndarray, core: np.ndarray, points: np.ndarray, out: np.ndarray
+) -> None:
+    """Velocity (M, 3), m/s, at points (M, 3) of straight vortex segments (K&P Eq. 10.115).
+
+    Args:
+        ends: (S, 2, 3) start and end point of each segment, m.
+        gamma: (S,) circulation along start -> end, m^2/s.
+        core: (S,) Vatistas n = 2 core radius, m.
+        points: (M, 3), m.
+        out: (M, 3) filled, m/s.
+    """
+    for i in prange(points.shape[0]):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        ux, uy, uz = 0.0, 0.0, 0.0
+        for e in range(ends.shape[0]):
+            if gamma[e] == 0.0:
+                continue
+            ax, ay, az = ends[e, 0, 0], ends[e, 0, 1], ends[e, 0, 2]
+            r0x, r0y, r0z = ends[e, 1, 0] - ax, ends[e, 1, 1] - ay, ends[e, 1, 2] - az
+            l0sq = r0x * r0x + r0y * r0y + r0z * r0z
+            if l0sq == 0.0:
+                continue
+            r1x, r1y, r1z = px - ax, py - ay, pz - az
+            r2x, r2y, r2z = r1x - r0x, r1y - r0y, r1z - r0z
+            l1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+            l2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+            if l1 < 1e-14 or l2 < 1e-14:
+                continue
+            cx, cy, cz = _cross(r1x, r1y, r1z, r2x, r2y, r2z)
+            csq = cx * cx + cy * cy + cz * cz
+            rc = core[e]
+            den = math.sqrt(csq * csq + (l0sq * rc * rc) ** 2)
+            if den < 1e-30 * l0sq * l0sq:
+                continue
+            dot = r0x * (r1x / l1 - r2x / l2) + r0y * (r1y / l1 - r2y / l2)
+            dot += r0z * (r1z / l1 - r2z / l2)
+            f = gamma[e] / _FOUR_PI * dot / den
+            ux += f * cx
+            uy += f * cy
+            uz += f * cz
+        out[i, 0], out[i, 1], out[i, 2] = ux, uy, uz
+
+
 @njit(cache=True)
 def surface_gradient(
     pdata: np.ndarray, values: np.ndarray, nbr: np.ndarray, out: np.ndarray
 ) -> None:
     """Tangential surface gradient of a per-panel field by least squares over neighbours.
 
-    For panel i, g minimizes sum_k (f_k - f_i - g.t_k)^2 with t_k the neighbour centroid
-    offset projected on panel i's tangent plane, and g.n = 0 (the discrete form of K&P
+    For panel i, g minimizes sum_k (f_k - f_i - g.t_k)^2 / |t_k|^2 with t_k the neighbour
+    centroid offset unfolded onto panel i's tangent plane (projected, then rescaled to the
+    offset's length), and g.n = 0 (the discrete form of K&P
     Eq. 12.37's tangential derivatives for an unstructured mesh).
 
     Args:
@@ -397,9 +452,14 @@ def surface_gradient(
             tx = pdata[k, 0] - pdata[i, 0]
             ty = pdata[k, 1] - pdata[i, 1]
             tz = pdata[k, 2] - pdata[i, 2]
+            dist2 = tx * tx + ty * ty + tz * tz
             tn = tx * nx + ty * ny + tz * nz
             tx, ty, tz = tx - tn * nx, ty - tn * ny, tz - tn * nz
-            w = 1.0 / max(tx * tx + ty * ty + tz * tz, _TINY)
+            # unfold onto the tangent plane: keep the direction, restore the chord length
+            # (an arc-length estimate), else curvature shortens offsets and inflates g
+            scale = math.sqrt(dist2 / max(tx * tx + ty * ty + tz * tz, _TINY))
+            tx, ty, tz = tx * scale, ty * scale, tz * scale
+            w = 1.0 / max(dist2, _TINY)
             df = values[k] - values[i]
             a[0, 0] += w * tx * tx
             a[0, 1] += w * tx * ty

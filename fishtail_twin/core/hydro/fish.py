@@ -115,6 +115,7 @@ class FishHydro:
             core_alpha=hydro.vortex_core_alpha,
             core_a1=hydro.vortex_core_a1,
             nu=robot.water_kinematic_viscosity_m2_s,
+            rigid_groups=self.geometry.rigid_groups(),
         )
         self.wake: WakeState | None = None
         self._wake_before: WakeState | None = None

@@ -385,6 +385,14 @@ class FishMeshKinematics:
     n_links: int
     panel_link: np.ndarray
 
+    def rigid_groups(self) -> np.ndarray:
+        """(Np,) int64: link + 1 (0: fore body) for panels that move rigidly with one part,
+        -1 for panels touching a blended joint ring (see :class:`PanelSolver`)."""
+        pv = self.mesh.panels
+        link = self.link[pv]
+        rigid = (link == link[:, :1]).all(axis=1) & ~self.blend[pv].any(axis=1)
+        return np.where(rigid, link[:, 0] + 1, -1).astype(np.int64)
+
     def pose(self, kin: LinkKinematics) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Vertex positions (Nv, 3), velocities (Nv, 3) and Jacobian (Nv, 3, N) d r / d q.
 

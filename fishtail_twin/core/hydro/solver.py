@@ -28,7 +28,8 @@ Formulation (Katz & Plotkin, *Low-Speed Aerodynamics*, 2nd ed., 2001):
 * Pressure: unsteady Bernoulli in the body frame (K&P Eq. 13.28; REFERENCE §3)
   p_inf - p = rho [dphi/dt + |grad phi|^2 / 2 - V_rel . grad phi], V_rel = V_kin - V_inf
   (the surface's velocity through the undisturbed water), dphi/dt = -dmu/dt following the
-  panel (backward difference; 0 on the first step). Panel force f = -(p - p_inf) n A.
+  panel (second-order backward difference BDF2 on the last three steps, first order on the
+  second step, 0 on the first step). Panel force f = -(p - p_inf) n A.
 * Added mass (joint coordinates q): a unit acceleration of q_j changes the source rates by
   n . J_j, so dmu/dt = -A^-1 S (n . J_j) with the same (Kutta-augmented) matrix A, the
   pressure rate is rho dmu/dt and M_a[i, j] = rho sum_P (n . J_i)_P A_P dmu_P/dt. The
@@ -48,7 +49,14 @@ from fishtail_twin.core.hydro import _kernels as K
 from fishtail_twin.core.hydro.geometry import Mesh, check_vertices
 from fishtail_twin.errors import HydroError
 
-__all__ = ["StepInput", "WakeState", "HydroResult", "PanelSolver", "wake_corners"]
+__all__ = [
+    "StepInput",
+    "WakeState",
+    "HydroResult",
+    "PanelSolver",
+    "wake_corners",
+    "wake_segments",
+]
 
 
 @dataclass(frozen=True)
@@ -79,6 +87,8 @@ class WakeState:
         age: (R,) time since each row was shed, s.
         line_velocity: (R + 1, Nte + 1, 3) convection velocity of the lines, m/s.
         mu_body: (Np,) body doublet strengths of the step (for dmu/dt).
+        mu_body_prev: (Np,) those of the step before, or None (first steps).
+        t_prev: time of that step, s (nan if none).
     """
 
     t: float
@@ -87,6 +97,8 @@ class WakeState:
     age: np.ndarray
     line_velocity: np.ndarray
     mu_body: np.ndarray
+    mu_body_prev: np.ndarray | None = None
+    t_prev: float = float("nan")
 
     @property
     def n_rows(self) -> int:
@@ -151,6 +163,40 @@ def wake_corners(lines: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(np.stack([a, b, c, d], axis=2).reshape(-1, 4, 3))
 
 
+def wake_segments(
+    lines: np.ndarray, mu: np.ndarray, core: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The wake rings of :func:`wake_corners` as unique vortex segments.
+
+    A ring (r, k) of strength mu circulates +mu along its corner order, so the spanwise
+    segment of line r (k -> k+1) carries mu[r-1, k] - mu[r, k] and the streamwise segment
+    of column k (line r -> r+1) carries mu[r, k] - mu[r, k-1] (missing rings count 0).
+    Each segment's core is the mean of its rings' cores.
+
+    Returns:
+        ends (S, 2, 3), gamma (S,), core (S,).
+    """
+    r_rows, n_te = mu.shape
+    pad = np.zeros((r_rows + 2, n_te + 2))
+    pad[1:-1, 1:-1] = mu
+    cpad = np.zeros_like(pad)
+    cpad[1:-1, 1:-1] = core
+    npad = np.zeros_like(pad)
+    npad[1:-1, 1:-1] = 1.0
+    # spanwise: lines 0..R, strips 0..Nte-1
+    g_span = pad[0:-1, 1:-1] - pad[1:, 1:-1]
+    c_span = (cpad[0:-1, 1:-1] + cpad[1:, 1:-1]) / np.maximum(npad[0:-1, 1:-1] + npad[1:, 1:-1], 1)
+    e_span = np.stack([lines[:, :-1], lines[:, 1:]], axis=2).reshape(-1, 2, 3)
+    # streamwise: rows 0..R-1, columns 0..Nte
+    g_str = pad[1:-1, 1:] - pad[1:-1, :-1]
+    c_str = (cpad[1:-1, 1:] + cpad[1:-1, :-1]) / np.maximum(npad[1:-1, 1:] + npad[1:-1, :-1], 1)
+    e_str = np.stack([lines[:-1, :], lines[1:, :]], axis=2).reshape(-1, 2, 3)
+    ends = np.ascontiguousarray(np.concatenate([e_span, e_str]))
+    gamma = np.concatenate([g_span.ravel(), g_str.ravel()])
+    cores = np.concatenate([c_span.ravel(), c_str.ravel()])
+    return ends, gamma, cores
+
+
 class PanelSolver:
     """Unsteady source-doublet panel method on a fixed mesh topology.
 
@@ -164,6 +210,9 @@ class PanelSolver:
         core_radius: initial Vatistas core radius r_0 of a shed row, m.
         core_alpha, core_a1, nu: alpha_L, a_1 and the kinematic viscosity (m^2/s) of the
             core-growth law.
+        rigid_groups: (Np,) int64 rigid group of each panel (-1: deforms). The caller
+            promises that panels of one group >= 0 only ever move rigidly together, so their
+            mutual influence-matrix blocks are computed once and kept (REFERENCE §6).
     """
 
     def __init__(
@@ -179,6 +228,7 @@ class PanelSolver:
         core_alpha: float = 1.25643,
         core_a1: float = 1e-4,
         nu: float = 1e-6,
+        rigid_groups: np.ndarray | None = None,
     ) -> None:
         self.mesh = mesh
         self.rho = float(rho)
@@ -193,6 +243,12 @@ class PanelSolver:
         n = mesh.n_panels
         self._src = np.empty((n, n))
         self._dbl = np.empty((n, n))
+        self.rigid_groups = (
+            np.full(n, -1, dtype=np.int64)
+            if rigid_groups is None
+            else np.ascontiguousarray(rigid_groups, dtype=np.int64)
+        )
+        self._filled = False
 
     # ------------------------------------------------------------------ pieces
     def _geometry(self, vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -233,11 +289,8 @@ class PanelSolver:
         out += tmp
         if wake is not None and wake.n_rows:
             lines = wake.lines if wake_lines is None else wake_lines
-            wc = wake_corners(lines)
-            wpd = np.empty((wc.shape[0], 8))
-            K.panel_data(wc, wpd)
-            cores = self.core_radii(wake.mu, wake.age).ravel()
-            K.doublet_velocity(wc, wpd, wake.mu.ravel(), cores, pts, self.far_field_ratio, tmp)
+            ends, gamma, cores = wake_segments(lines, wake.mu, self.core_radii(wake.mu, wake.age))
+            K.segment_velocity(ends, gamma, cores, pts, tmp)
             out += tmp
         out += self.free_stream
         return out
@@ -284,7 +337,9 @@ class PanelSolver:
                 age_old = previous.age[:keep] + dt
         # --- influence matrices
         S, D = self._src, self._dbl
-        K.influence_matrices(corners, pdata, centers, True, self.far_field_ratio, S, D)
+        groups = self.rigid_groups if self._filled else np.full(self.mesh.n_panels, -1)
+        K.influence_matrices(corners, pdata, centers, True, self.far_field_ratio, groups, S, D)
+        self._filled = True
         A = D.copy()
         rhs = -(S @ sigma)
         if has_wake:
@@ -313,8 +368,16 @@ class PanelSolver:
         grad_phi = -grad + sigma[:, None] * normals
         if previous is None:
             dmu_dt = np.zeros_like(mu)
-        else:
+        elif previous.mu_body_prev is None:
             dmu_dt = (mu - previous.mu_body) / dt
+        else:
+            # BDF2 on a non-uniform grid: h1 = t_n - t_n-1, h2 = t_n-1 - t_n-2
+            h1, h2 = dt, previous.t - previous.t_prev
+            dmu_dt = (
+                mu * (2 * h1 + h2) / (h1 * (h1 + h2))
+                - previous.mu_body * (h1 + h2) / (h1 * h2)
+                + previous.mu_body_prev * h1 / (h2 * (h1 + h2))
+            )
         v_rel = vpanel - self.free_stream
         bern = -dmu_dt + 0.5 * np.einsum("ij,ij->i", grad_phi, grad_phi)
         bern -= np.einsum("ij,ij->i", v_rel, grad_phi)
@@ -331,10 +394,11 @@ class PanelSolver:
             added_mass = 0.5 * (m_a + m_a.T)
 
         # --- new wake state
+        hist = (None, float("nan")) if previous is None else (previous.mu_body, previous.t)
         if has_wake:
             mu_new = np.concatenate([(mu[mesh.te_upper] - mu[mesh.te_lower])[None], mu_old])
             age = np.concatenate([[0.0], age_old])
-            state = WakeState(inp.t, lines, mu_new, age, np.zeros_like(lines), mu)
+            state = WakeState(inp.t, lines, mu_new, age, np.zeros_like(lines), mu, *hist)
             if self.free_wake:
                 vel = self.velocity(lines.reshape(-1, 3), corners, pdata, sigma, mu, state)
                 vel = vel.reshape(lines.shape)
@@ -342,10 +406,10 @@ class PanelSolver:
                 vel = np.broadcast_to(self.free_stream, lines.shape).copy()
             if not np.isfinite(vel).all():
                 raise HydroError(f"non-finite wake velocity at t = {inp.t}")
-            state = WakeState(inp.t, lines, mu_new, age, vel, mu)
+            state = WakeState(inp.t, lines, mu_new, age, vel, mu, *hist)
         else:
             empty = np.zeros((0, 0, 3))
-            state = WakeState(inp.t, empty, np.zeros((0, 0)), np.zeros(0), empty, mu)
+            state = WakeState(inp.t, empty, np.zeros((0, 0)), np.zeros(0), empty, mu, *hist)
         return HydroResult(
             t=inp.t,
             sigma=sigma,

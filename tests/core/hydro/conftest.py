@@ -1,0 +1,19 @@
+"""Shared fixtures of the panel-method tests: compile the numba kernels once per session."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+
+@pytest.fixture(scope="session", autouse=True)
+def compiled_kernels():
+    """Run every kernel once on a tiny mesh so no test pays the compile (or cache load)."""
+    from fishtail_twin.core.hydro import geometry
+    from fishtail_twin.core.hydro.solver import PanelSolver, StepInput
+
+    wing = geometry.rectangular_wing(1.0, 2.0, 3, 3)
+    solver = PanelSolver(wing, rho=1.0, free_stream=(-1.0, 0.0, 0.0))
+    res = solver.solve(StepInput(0.0, wing.vertices, np.zeros_like(wing.vertices)))
+    solver.solve(StepInput(0.1, wing.vertices, np.zeros_like(wing.vertices)), res.wake)
+    return True
