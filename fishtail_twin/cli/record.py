@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from fishtail_twin.cli._common import add_config_argument, print_json
+from fishtail_twin.cli._common import add_config_argument, print_json, stdout_to_stderr
 from fishtail_twin.config import RECORDER_COMPRESSIONS, RECORDER_TIME_SOURCES
 from fishtail_twin.errors import InputError
 
@@ -41,15 +41,16 @@ def run(args: argparse.Namespace) -> int:
         "max_bag_duration_s": args.max_bag_duration,
         "time_source": args.time_source,
     }
-    result = record(
-        args.output,
-        args.topics,
-        all_topics=args.all,
-        duration_s=args.duration,
-        config_dir=args.config,
-        node_name=args.node_name,
-        **{k: v for k, v in options.items() if v is not None},
-    )
+    with stdout_to_stderr(args.json):  # Fast DDS may log to stdout
+        result = record(
+            args.output,
+            args.topics,
+            all_topics=args.all,
+            duration_s=args.duration,
+            config_dir=args.config,
+            node_name=args.node_name,
+            **{k: v for k, v in options.items() if v is not None},
+        )
     if args.json:
         print_json(result)
     else:

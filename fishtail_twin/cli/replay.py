@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from fishtail_twin.cli._common import print_json
+from fishtail_twin.cli._common import print_json, stdout_to_stderr
 
 COMMAND = "replay"
 HELP = "replay a recording onto its topics with the recorded timing (like ros2 bag play)"
@@ -43,16 +43,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from fishtail_twin.ros.player import parse_remaps, play
 
-    result = play(
-        args.path,
-        rate=args.rate,
-        loop=args.loop,
-        clock=args.clock,
-        topics=args.topics,
-        start_offset_s=args.start_offset,
-        remap=parse_remaps(args.remap),
-        wait_for_subscribers_s=args.wait_for_subscribers,
-    )
+    with stdout_to_stderr(args.json):  # Fast DDS may log to stdout
+        result = play(
+            args.path,
+            rate=args.rate,
+            loop=args.loop,
+            clock=args.clock,
+            topics=args.topics,
+            start_offset_s=args.start_offset,
+            remap=parse_remaps(args.remap),
+            wait_for_subscribers_s=args.wait_for_subscribers,
+        )
     if args.json:
         print_json(result)
     else:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import signal
 import subprocess
 import sys
 import time
@@ -59,14 +60,18 @@ def replay(*args: str) -> subprocess.Popen:
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
-def spin_until(node, done, proc: subprocess.Popen, timeout: float = 20.0) -> None:
-    """Spin ``node`` (its subscriptions made already) until ``done()`` and the player has
-    exited, or the deadline."""
+def spin_until(
+    node, done, proc: subprocess.Popen, timeout: float = 20.0, wait_exit: bool = True
+) -> None:
+    """Spin ``node`` (its subscriptions made already) until ``done()`` and (if
+    ``wait_exit``) the player has exited, or the deadline."""
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
     deadline = time.monotonic() + timeout
     try:
-        while time.monotonic() < deadline and not (done() and proc.poll() is not None):
+        while time.monotonic() < deadline and not (
+            done() and (proc.poll() is not None or not wait_exit)
+        ):
             executor.spin_once(timeout_sec=0.05)
     finally:
         executor.remove_node(node)
@@ -169,3 +174,23 @@ def test_sample_bag_replays_to_a_subscriber(ros):
     _, err = proc.communicate(timeout=10)
     assert proc.returncode == 0, err
     assert len(got) == expected > 0
+
+
+def test_loop_repeats_until_sigint_then_exits_cleanly(ros, tmp_path):
+    node = ros
+    n = 20
+    bag = write_test_bag(tmp_path / "l", n)
+    got = []
+    raw_subscription(node, "/fishtail/pump/pressure", TOPICS["/fishtail/pump/pressure"], got)
+    proc = replay(
+        str(bag), "-l", "-r", "4", "--json", "--topics", "/fishtail/pump/pressure",
+        "--wait-for-subscribers", "15",
+    )  # fmt: skip
+    spin_until(node, lambda: len(got) >= 2 * n + 1, proc, wait_exit=False)  # third pass
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=10)
+    assert proc.returncode == 0, err
+    result = json.loads(out)
+    assert result["stopped"] and result["loops"] >= 3
+    recorded = [m.data for m in BagReader(bag).messages(["/fishtail/pump/pressure"])]
+    assert got[: 2 * n] == recorded + recorded  # the recording, twice over, in order
