@@ -225,7 +225,6 @@ class TwinLaunch:
         from rclpy.signals import SignalHandlerOptions
 
         t0 = time.monotonic()
-        cleanup_fastdds_shm()  # segments of earlier killed processes (held ones are kept)
         self._install_signal_handlers()
         os.environ.update(
             {
@@ -236,23 +235,22 @@ class TwinLaunch:
         )
         if self.record is not None:
             self._require_recorder()
-        names = [] if self.composed else list(TWIN_NODES)
-        for name in names:
-            self._spawn(name, self._node_extra(name))
-        if self.record is not None:
-            self._spawn("recorder", ["-o", str(self.record), "-a"])
-        self._ctx = Context()
-        rclpy.init(
-            args=self._composed_args() if self.composed else None,
-            context=self._ctx,
-            domain_id=self.domain_id,
-            signal_handler_options=SignalHandlerOptions.NO,
-        )
-        self._executor = SingleThreadedExecutor(context=self._ctx)
-        if self.composed:
-            self._start_composed()
-        self._make_launcher_node()
         try:
+            for name in [] if self.composed else TWIN_NODES:
+                self._spawn(name, self._node_extra(name))
+            if self.record is not None:
+                self._spawn("recorder", ["-o", str(self.record), "-a"])
+            self._ctx = Context()
+            rclpy.init(
+                args=self._composed_args() if self.composed else None,
+                context=self._ctx,
+                domain_id=self.domain_id,
+                signal_handler_options=SignalHandlerOptions.NO,
+            )
+            self._executor = SingleThreadedExecutor(context=self._ctx)
+            if self.composed:
+                self._start_composed()
+            self._make_launcher_node()
             self._wait_for_graph(t0 + self.startup_timeout_s)
         except BaseException:
             self.stop()
@@ -379,20 +377,30 @@ class TwinLaunch:
             if lost:
                 missing = f"nodes {lost}"
                 continue
+            # Subscribers counted beyond the launcher's own (collect) subscriptions.
+            own = {s.name: sum(x.topic_name == s.name for x in self._subs) for s in handshake}
             bad = [
                 s.name
                 for s in handshake
                 if self._node.count_publishers(s.name) < 1
-                or self._node.count_subscribers(s.name) < 1
+                or self._node.count_subscribers(s.name) < 1 + own[s.name]
             ]
             if self._run_pub.get_subscription_count() < 1:
                 bad.append(t.run_until.name)
             bad += [s.topic_name for s in self._subs if s.get_publisher_count() < 1]
-            if self.record is not None and self._node.count_subscribers(t.hydro_wrench.name) < 2:
-                bad.append(f"{t.hydro_wrench.name} (recorder)")
+            wrench = t.hydro_wrench.name
+            ours = sum(x.topic_name == wrench for x in self._subs)
+            if self.record is not None and self._node.count_subscribers(wrench) < ours + 1:
+                bad.append(f"{wrench} (recorder)")
             if not bad:
                 return
             missing = f"topics {bad}"
+        if self.echo:
+            for name, st in self.result.nodes.items():
+                if st.log:
+                    lines = _tail(st.log, 5)
+                    print(f"--- last {len(lines)} log lines of {name} ---", file=sys.stderr)
+                    sys.stderr.writelines(lines)
         raise SimulationError(
             f"the twin's graph was not up after {self.startup_timeout_s:g} s: missing {missing}"
         )
@@ -634,34 +642,20 @@ def launch_twin(
     config_dir: str | os.PathLike | None = None,
     duration_s: float = 5.0,
     *,
-    mode: str = "lockstep",
-    composed: bool = False,
-    record: str | os.PathLike | None = None,
-    domain_id: int | None = None,
-    node_args: dict[str, Sequence[str]] | None = None,
-    collect: Sequence[str] = (),
     on_progress: Callable[[float], None] | None = None,
     on_start: Callable[[LaunchResult], None] | None = None,
     **options: Any,
 ) -> LaunchResult:
     """Launch the twin, run ``duration_s`` of sim time, stop it and return the summary.
 
-    A node that dies gives ``result.ok = False`` with ``result.failed_node`` set (its last
-    log lines are printed on stderr); SIGINT/SIGTERM give ``result.interrupted``.
-    ``on_start(result)`` is called once the graph is up, just before sim time starts;
-    ``on_progress(t)`` as sim time advances. See :class:`TwinLaunch` for the other
-    arguments (``options`` are passed on to it).
+    ``options`` are :class:`TwinLaunch`'s keyword arguments (``mode``, ``composed``,
+    ``record``, ``domain_id``, ``node_args``, ``collect``, timeouts ...). A node that dies
+    gives ``result.ok = False`` with ``result.failed_node`` set (its last log lines are
+    printed on stderr); SIGINT/SIGTERM give ``result.interrupted``. ``on_start(result)``
+    is called once the graph is up, just before sim time starts; ``on_progress(t)`` as
+    sim time advances.
     """
-    with TwinLaunch(
-        config_dir,
-        mode=mode,
-        composed=composed,
-        record=record,
-        domain_id=domain_id,
-        node_args=node_args,
-        collect=collect,
-        **options,
-    ) as twin:
+    with TwinLaunch(config_dir, **options) as twin:
         try:
             twin.start()
         except SimulationError as exc:

@@ -16,9 +16,16 @@ def cleanup_fastdds_shm() -> int:
     """Remove Fast DDS shared-memory files left by killed processes; returns how many.
 
     Segments of live processes are kept: a ``fastrtps_*`` port/lock file is removed only
-    if no process holds it open.
+    if no process holds it open or has it mapped.
     """
     held = set()
+    # Fast DDS keeps its segments mmapped (seen in /proc/PID/maps), not always open as fds.
+    for maps in glob.glob("/proc/[0-9]*/maps"):
+        try:
+            with open(maps) as f:
+                held.update(line.split(None, 5)[5].strip() for line in f if "/dev/shm/" in line)
+        except (OSError, IndexError):
+            pass
     for fd_dir in glob.glob("/proc/[0-9]*/fd"):
         try:
             for fd in os.listdir(fd_dir):
