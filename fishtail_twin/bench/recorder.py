@@ -5,9 +5,10 @@ default chunk size, zstd) and a flood publisher process (this module with ``--fl
 JointState with 4 joints and WrenchStamped, alternating, reliable, depth 1000) that sends
 ``rate * seconds`` messages paced in 1 ms ticks and waits until all are acknowledged.
 The recorder is then stopped with SIGINT and the bag counted. The sustained throughput is
-the highest offered rate with nothing lost. Replay: a recording of the three test topics
-at 100 Hz is replayed at ``-r 1`` into a running recorder; the player reports the
-lateness of each publish against its scheduled time.
+the highest offered rate with nothing lost.
+
+Replay: the committed ``bags/sample`` (the launched twin, 3 s) is replayed at ``-r 1`` into
+a running recorder; the player reports the lateness of each publish against its schedule.
 """
 
 from __future__ import annotations
@@ -112,25 +113,11 @@ def _one_rate(rate: float, seconds: float, work: Path) -> dict:
     }
 
 
-def _replay_timing(work: Path, seconds: float) -> dict:
-    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests" / "ros"))
-    from rclpy.serialization import serialize_message
+SAMPLE = Path(__file__).resolve().parents[2] / "bags" / "sample"
 
-    from fishtail_twin.ros.bag.qos import qos_dict
-    from fishtail_twin.ros.bag.writer import BagWriter
 
-    try:
-        from bag_publisher import TOPICS, make
-    finally:
-        sys.path.pop(0)
-    src = work / "replay_src"
-    n = int(100 * seconds)
-    with BagWriter(src) as w:
-        for topic, cls in TOPICS.items():
-            w.add_topic(topic, f"{cls.__module__.split('.')[0]}/msg/{cls.__name__}", [qos_dict()])
-        for i in range(n):
-            for topic, msg in make(i, 100.0).items():
-                w.write(topic, serialize_message(msg), i * 10_000_000)
+def _replay_timing(work: Path) -> dict:
+    src = SAMPLE
     py = sys.executable
     rec = subprocess.Popen(
         [py, "-m", "fishtail_twin", "record", "-o", str(work / "replay_dst"), "-a"],
@@ -152,7 +139,7 @@ def _replay_timing(work: Path, seconds: float) -> dict:
         raise RuntimeError(f"replay failed: {out.stderr.strip()[-500:]}")
     result = json.loads(out.stdout)
     result["recorded"] = _bag_count(work / "replay_dst")
-    result["messages"] = 3 * n
+    result["messages"] = _bag_count(src)
     return result
 
 
@@ -166,7 +153,7 @@ def run(quick: bool) -> str:
         work = Path(tmp)
         for rate in rates:
             rows.append(_one_rate(rate, seconds, work))
-        replay = _replay_timing(work, seconds)
+        replay = _replay_timing(work)
     clean = [r for r in rows if r["got"] == r["sent"]]
     best = max(clean, key=lambda r: r["achieved"]) if clean else None
     lines = [
@@ -193,8 +180,9 @@ def run(quick: bool) -> str:
         lines.append("Every offered rate lost messages.")
     lines += [
         "",
-        f"Replay at 1x ({replay['messages']} messages, 3 topics at 100 Hz, into a running "
-        f"recorder, which recorded {replay['recorded']}): lateness against the schedule "
+        f"Replay of `bags/sample` at 1x ({replay['messages']} messages on 14 topics, 3 s, "
+        f"into a running recorder, which recorded {replay['recorded']}): lateness against "
+        "the schedule "
         f"median **{replay['lateness_median_ms']:.3f} ms**, p99 "
         f"**{replay['lateness_p99_ms']:.3f} ms**.",
     ]

@@ -164,8 +164,10 @@ class _Salvage:
                     return
                 except Exception as exc:  # any decoding failure marks the damage point
                     reason = str(exc) or type(exc).__name__
-                    if fh.tell() >= self.size and pos < self.size:
-                        reason = f"file ends inside a record; {reason}"
+                    if pos >= self.size:
+                        reason = "the file was never finished: it ends without a footer"
+                    elif fh.tell() >= self.size:
+                        reason = f"the file ends inside a record; {reason}"
                     self.damage = Damage(str(self.path), pos, self.size, reason)
                     return
                 pos = fh.tell()
