@@ -127,7 +127,8 @@ class BagWriter:
         path: the bag directory to create; it must not exist (or be empty).
         chunk_size: uncompressed chunk size at which a chunk is written, bytes.
         compression: ``"zstd"``, ``"lz4"`` or ``"none"``.
-        max_bag_size: start a new file once one reaches this size, bytes; 0 = never.
+        max_bag_size: start a new file once one reaches this size, bytes (checked when a
+            chunk is written, so a file ends at the first chunk boundary past it); 0 = never.
         max_bag_duration_s: start a new file once its log-time span reaches this; 0 = never.
 
     Raises:
