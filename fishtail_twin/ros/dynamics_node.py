@@ -99,7 +99,9 @@ class DynamicsNode(Node):
         if first:
             self._wall0 = time.monotonic()
             self._publish_state()
-        elif self._published_ns == self.k * self.dt_ns:
+        elif self._published_ns == self.k * self.dt_ns and self._requested_ns <= self._published_ns:
+            # Resuming from a pause: real time restarts from here (a pause is not lag).
+            self._wall0 = time.monotonic() - self.k * self.dt
             self._request_next()
 
     def _on_pressure(self, msg: Any) -> None:

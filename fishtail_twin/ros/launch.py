@@ -177,6 +177,7 @@ class TwinLaunch:
         self._signal = 0
         self._old_handlers: dict[int, Any] = {}
         self._t_run0 = 0.0
+        self._t_paused = 0.0
         self._started = False
 
     # ------------------------------------------------------------------ context manager
@@ -422,8 +423,11 @@ class TwinLaunch:
         if not self._started:
             self._started = True
             self._t_run0 = time.monotonic()
+        else:  # a pause between two run_until calls counts neither as run time nor as lag
+            self._t_run0 += time.monotonic() - self._t_paused
         self._run_pub.publish(Float64(data=target_ns * 1e-9))
         last_seen, last_change = self._last_ns, time.monotonic()
+        end = last_change
         while self.result.ok:
             if self._signal:
                 self.result.interrupted = True
@@ -443,8 +447,10 @@ class TwinLaunch:
                 self._fail(None, f"no sim-time progress for {self.stall_timeout_s:g} s")
                 break
             if self._last_ns >= target_ns:
+                end = time.monotonic()  # the drain below is not run time
                 self._drain()
                 break
+        self._t_paused = end if self._last_ns >= target_ns else time.monotonic()
         self._summarize()
         return self.result
 
@@ -505,7 +511,7 @@ class TwinLaunch:
 
     def _summarize(self) -> None:
         r = self.result
-        r.wall_time_s = time.monotonic() - self._t_run0 if self._started else 0.0
+        r.wall_time_s = self._t_paused - self._t_run0 if self._started else 0.0
         r.sim_time_s = max(self._last_ns, 0) * 1e-9
         dt_ns = int(round(self.cfg.chain.dt_s * 1e9))
         r.steps = max(self._last_ns, 0) // dt_ns

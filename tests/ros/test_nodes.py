@@ -185,3 +185,28 @@ def test_bad_parameter_refused_at_start_up(tmp_path):
     assert proc.returncode == 2
     assert "key 'amplitude_pa'" in proc.stderr and "rated_pressure_pa" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_direct_mode_follows_pressure_command():
+    from fishtail_twin.ros import topics
+
+    command_pa = -1.2e5
+    with TwinLaunch(collect=[T.pressure.name]) as twin:
+        twin.start()
+        twin.run_until(0.4)
+        pub = topics.publisher(twin.node, T.pressure_command)
+        twin.wait_for(lambda: pub.get_subscription_count() >= 1, 30.0, "the pump's command sub")
+        # Switching to direct holds the current command; the new command comes after it.
+        (ok,) = twin.set_parameters("pump", {"mode": "direct"})
+        assert ok.successful, ok.reason
+        pub.publish(convert.pressure_msg(0, command_pa))
+        (bad,) = twin.set_parameters("pump", {"mode": "sideways"})
+        assert not bad.successful and "harmonic" in bad.reason
+        result = twin.run_until(1.0)
+    assert result.ok, result.message
+    last = decode(result, T.pressure)[-1]
+    assert convert.time_to_ns(last.header.stamp) == int(round(1e9))
+    # First-order lag (tau = lag_time_constant_s = 0.02 s): 0.6 s = 30 tau after the switch
+    # the pressure has settled on the held command to exp(-30) ~ 1e-13 of the jump.
+    assert CFG.pump.lag_time_constant_s <= 0.02
+    np.testing.assert_allclose(last.fluid_pressure, command_pa, rtol=1e-9)
