@@ -15,12 +15,13 @@ Coupling scheme (``coupling``):
 * ``"added_mass"`` (default): the hydro generalized force is split as
   Q_h = -M_a qdd + Q_rest. M_a (the panel method's added-mass matrix in joint coordinates)
   goes to the left-hand side of the structure, (M + M_a) qdd_{k+1} + ... = tau_p + Q_rest,
-  and only Q_rest = Q_h,k + M_a,k (qd_k - qd_{k-1})/dt is lagged (the backward difference
-  is the acceleration the panel method's dphi/dt sees; see :func:`structure_step`),
-  extrapolated to t_{k+1} as 2 Q_rest,k - Q_rest,k-1. Plain one-step lagging costs 4-7 %
-  in tip amplitude and mean thrust at dt = 20 ms against the strong scheme; removing the
-  added-mass part with qdd_k instead of the backward difference makes the extrapolation
-  diverge with the panel method (added-mass ratio ~6). This removes the added-mass
+  and only Q_rest = Q_h,k + M_a,k a_k is lagged, a_k being the acceleration the water
+  model's added-mass reaction corresponds to (``HydroLoads.added_mass_acceleration``; the
+  panel method's dphi/dt is a backward difference, so a_k is the same backward difference
+  of qd). Q_rest is extrapolated to t_{k+1} as 2 Q_rest,k - Q_rest,k-1. Plain one-step
+  lagging costs 4-7 % in tip amplitude and mean thrust at dt = 20 ms against the strong
+  scheme; taking the added mass out with qdd_k where the model used a backward difference
+  makes the extrapolation diverge (added-mass ratio ~6). This removes the added-mass
   instability of explicit partitioned coupling (Causin, Gerbeau & Nobile, CMAME 194
   (2005) 4506: lagged coupling is unconditionally unstable once the added-mass ratio
   exceeds a threshold of order 1, whatever dt).
@@ -74,17 +75,21 @@ class CouplingMemory:
     """What the added-mass coupling carries from one step to the next.
 
     Attributes:
-        qd: joint rates at t_k, rad/s (for the backward-difference acceleration).
-        rest: Q_rest of step k, N*m (for the extrapolation).
+        rest: Q_rest of step k, N*m (for the extrapolation to t_{k+2}).
     """
 
-    qd: np.ndarray
     rest: np.ndarray
 
 
 def rest_force(loads: HydroLoads, qdd: np.ndarray) -> np.ndarray:
-    """Q_rest = Q_h + M_a qdd: the hydro generalized force less its added-mass part, N*m."""
-    return loads.joint_torques + loads.added_mass @ qdd
+    """Q_rest = Q_h + M_a a: the hydro generalized force less its added-mass part, N*m.
+
+    ``a`` is ``loads.added_mass_acceleration`` (the acceleration the water model's
+    added-mass reaction corresponds to, e.g. the panel method's backward difference), or
+    ``qdd`` when the model leaves it None.
+    """
+    a = loads.added_mass_acceleration if loads.added_mass_acceleration is not None else qdd
+    return loads.joint_torques + loads.added_mass @ a
 
 
 def structure_step(
@@ -98,10 +103,9 @@ def structure_step(
 ) -> tuple[ChainState, CouplingMemory | None]:
     """Advance the chain one step under pressure and the hydro loads of the step's start.
 
-    The added-mass part of Q_h is taken out with the acceleration the water model sees: the
-    panel method's dphi/dt is a backward difference in time, so its added-mass reaction is
-    -M_a (qd_k - qd_{k-1}) / dt, not -M_a qdd_k. Removing it with that same difference
-    leaves a Q_rest that depends on positions and rates only, which is then extrapolated.
+    The added-mass part of Q_h is taken out with the acceleration the water model used for
+    it (:func:`rest_force`), which leaves a Q_rest that depends on positions and rates
+    only; that is extrapolated to t_{k+1}, and M_a goes to the structure's mass matrix.
 
     Args:
         chain: the structure.
@@ -120,13 +124,11 @@ def structure_step(
         return chain.step(state, pressure_pa, dt=dt), None
     if coupling == "lagged":
         return chain.step(state, pressure_pa, q_ext=loads.joint_torques, dt=dt), None
-    h = chain.dt if dt is None else dt
-    qdd_seen = (state.qd - memory.qd) / h if memory is not None else state.qdd
-    rest = rest_force(loads, qdd_seen)
+    rest = rest_force(loads, state.qdd)
     # Second-order extrapolation of Q_rest to t_{k+1}: Q(t_k+1) ~ 2 Q_k - Q_{k-1}.
     predicted = rest if memory is None else 2.0 * rest - memory.rest
     new = chain.step(state, pressure_pa, q_ext=predicted, added_mass=loads.added_mass, dt=dt)
-    return new, CouplingMemory(state.qd.copy(), rest)
+    return new, CouplingMemory(rest)
 
 
 @dataclass(frozen=True)
@@ -250,7 +252,7 @@ class Twin:
         """Implicit (strongly coupled) step: the loads at t_{k+1} drive the step to t_{k+1}.
 
         The same split as ``"added_mass"`` (M_a on the structure side with qdd_{k+1};
-        Q_rest with the backward-difference acceleration), but Q_rest is evaluated at
+        Q_rest from :func:`rest_force`), but Q_rest is evaluated at
         t_{k+1} by fixed-point sub-iterations with Aitken's dynamic relaxation instead of
         being extrapolated from t_k and t_{k-1}. The two schemes differ only in the
         partitioning error, which is what the comparison measures.
@@ -264,7 +266,7 @@ class Twin:
             trial = copy.deepcopy(water)
             loads1 = trial.step(self.chain.kinematics(chain1))
             _check_loads(loads1, chain1.t)
-            r = rest_force(loads1, (chain1.qd - chain0.qd) / self.dt) - guess
+            r = rest_force(loads1, chain1.qdd) - guess
             scale = max(float(np.max(np.abs(loads1.joint_torques))), 1e-12)
             if float(np.max(np.abs(r))) <= self.strong_tol * scale:
                 return chain1, trial, loads1

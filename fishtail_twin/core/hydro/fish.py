@@ -38,6 +38,7 @@ from fishtail_twin.core.hydro.solver import (
     PanelSolver,
     StepInput,
     WakeState,
+    backward_rate,
     wake_corners,
 )
 from fishtail_twin.core.kinematics import LinkKinematics
@@ -63,7 +64,11 @@ def check_kinematics(kin: LinkKinematics, n_links: int) -> None:
 
 
 def loads_from_result(
-    res: HydroResult, kin: LinkKinematics, panel_link: np.ndarray, added_mass: np.ndarray
+    res: HydroResult,
+    kin: LinkKinematics,
+    panel_link: np.ndarray,
+    added_mass: np.ndarray,
+    added_mass_acceleration: np.ndarray | None = None,
 ) -> HydroLoads:
     """Integrate the panel forces of ``res`` into :class:`HydroLoads` (see module docs)."""
     n = kin.n
@@ -87,6 +92,7 @@ def loads_from_result(
         link_forces=link_forces,
         link_moments=link_moments,
         power=power,
+        added_mass_acceleration=added_mass_acceleration,
     )
 
 
@@ -119,6 +125,9 @@ class FishHydro:
         )
         self.wake: WakeState | None = None
         self._wake_before: WakeState | None = None
+        # (t, qd) of the last two steps, newest first, and that list before the last step
+        self._qd_history: list[tuple[float, np.ndarray]] = []
+        self._qd_history_before: list[tuple[float, np.ndarray]] = []
         self.result: HydroResult | None = None
         self._vertices = self.geometry.mesh.vertices
 
@@ -133,9 +142,17 @@ class FishHydro:
         previous = self.wake
         if previous is not None and kin.t == previous.t:
             previous = self._wake_before  # retry of the same step
+        history = self._qd_history
+        if previous is not self.wake:
+            history = self._qd_history_before  # the retry's history
         pos, vel, jac = self.geometry.pose(kin)
         res = self.solver.solve(StepInput(float(kin.t), pos, vel, jac), previous)
-        loads = loads_from_result(res, kin, self.geometry.panel_link, res.added_mass)
+        # dmu/dt is a backward difference, so the added-mass reaction in the loads is
+        # -M_a times the same backward difference of qd (HydroLoads convention).
+        qdd_seen = backward_rate(np.asarray(kin.qd, float), float(kin.t), history)
+        loads = loads_from_result(res, kin, self.geometry.panel_link, res.added_mass, qdd_seen)
+        self._qd_history_before = history
+        self._qd_history = [(float(kin.t), np.array(kin.qd, float))] + history[:1]
         self._wake_before, self.wake, self.result = previous, res.wake, res
         self._vertices = pos
         return loads

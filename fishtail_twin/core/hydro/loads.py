@@ -24,10 +24,8 @@ class HydroLoads:
     Attributes:
         t: time, s.
         joint_torques: generalized hydrodynamic forces Q_h on the joints, (N,), N*m. This is
-            the *full* load, including the added-mass reaction. Time-discretization
-            convention every model follows: that reaction is -M_a (qd_k - qd_{k-1}) / dt,
-            with the backward-difference acceleration that the panel method's dphi/dt
-            sees (first call: -M_a qdd_k). The coupling removes exactly that part.
+            the *full* load, including the added-mass reaction -M_a a, where a is
+            ``added_mass_acceleration``.
         added_mass: added-mass matrix M_a in joint coordinates, (N, N), kg*m^2, for the
             current pose; the coupling moves M_a qdd to the structure side.
         force: total force on the fish (fore body + tail + fin), (3,), N.
@@ -36,6 +34,11 @@ class HydroLoads:
         link_forces: force on each link (the fin counted with the last link), (N, 3), N.
         link_moments: moment on each link about its own joint, (N, 3), N*m.
         power: power the fish delivers to the water, W (>= 0 on average when swimming).
+        added_mass_acceleration: the joint acceleration a, (N,), rad/s^2, whose
+            -M_a a is inside ``joint_torques``: it depends on how the model discretizes
+            dphi/dt in time (the panel method: the same backward difference of qd as of
+            mu). None means the kinematics' own qdd. The coupling removes exactly
+            -M_a a from the lagged load (:func:`fishtail_twin.core.twin.structure_step`).
     """
 
     t: float
@@ -46,6 +49,7 @@ class HydroLoads:
     link_forces: np.ndarray
     link_moments: np.ndarray
     power: float
+    added_mass_acceleration: np.ndarray | None = None
 
 
 class HydroModel(Protocol):

@@ -40,6 +40,7 @@ Formulation (Katz & Plotkin, *Low-Speed Aerodynamics*, 2nd ed., 2001):
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -74,6 +75,31 @@ class StepInput:
     vertices: np.ndarray
     velocity: np.ndarray
     jacobian: np.ndarray | None = None
+
+
+def backward_rate(
+    x: np.ndarray, t: float, history: Sequence[tuple[float, np.ndarray]]
+) -> np.ndarray:
+    """dx/dt at t by backward differences over the past values ``history``.
+
+    ``history`` is [(t_{n-1}, x_{n-1}), (t_{n-2}, x_{n-2})] (newest first, up to two):
+    none gives 0, one gives BDF1, two give BDF2 on a non-uniform grid (h1 = t - t_{n-1},
+    h2 = t_{n-1} - t_{n-2}). The panel method's dmu/dt and the acceleration its
+    added-mass reaction corresponds to (:class:`~.loads.HydroLoads`) both use it.
+    """
+    if not history:
+        return np.zeros_like(x)
+    t1, x1 = history[0]
+    h1 = t - t1
+    if len(history) == 1:
+        return (x - x1) / h1
+    t2, x2 = history[1]
+    h2 = t1 - t2
+    return (
+        x * (2 * h1 + h2) / (h1 * (h1 + h2))
+        - x1 * (h1 + h2) / (h1 * h2)
+        + x2 * h1 / (h2 * (h1 + h2))
+    )
 
 
 @dataclass(frozen=True)
@@ -210,6 +236,9 @@ class PanelSolver:
         core_radius: initial Vatistas core radius r_0 of a shed row, m.
         core_alpha, core_a1, nu: alpha_L, a_1 and the kinematic viscosity (m^2/s) of the
             core-growth law.
+        shed_fraction: fraction of a step that the line leaving the trailing edge is convected
+            in its first step (1 = the classic scheme; 0.5 puts each shed vortex at the
+            middle of the interval of shedding it represents).
         rigid_groups: (Np,) int64 rigid group of each panel (-1: deforms). The caller
             promises that panels of one group >= 0 only ever move rigidly together, so their
             mutual influence-matrix blocks are computed once and kept (REFERENCE §6).
@@ -229,6 +258,7 @@ class PanelSolver:
         core_a1: float = 1e-4,
         nu: float = 1e-6,
         rigid_groups: np.ndarray | None = None,
+        shed_fraction: float = 0.5,
     ) -> None:
         self.mesh = mesh
         self.rho = float(rho)
@@ -240,6 +270,7 @@ class PanelSolver:
         self.core_alpha = float(core_alpha)
         self.core_a1 = float(core_a1)
         self.nu = float(nu)
+        self.shed_fraction = float(shed_fraction)
         n = mesh.n_panels
         self._src = np.empty((n, n))
         self._dbl = np.empty((n, n))
@@ -331,6 +362,10 @@ class PanelSolver:
                 age_old = np.zeros(0)
             else:
                 moved = previous.lines + previous.line_velocity * dt
+                # the line leaving the TE moves only shed_fraction of a step, so that the
+                # vortex it carries (the vorticity shed during the step) sits inside the
+                # interval it represents rather than at its far end (K&P §13.12)
+                moved[0] -= (1.0 - self.shed_fraction) * previous.line_velocity[0] * dt
                 lines = np.concatenate([te_line, moved])[: self.wake_max_rows + 1]
                 keep = lines.shape[0] - 2  # old rows kept behind the new one
                 mu_old = previous.mu[:keep]
@@ -366,18 +401,12 @@ class PanelSolver:
         grad = np.empty_like(centers)
         K.surface_gradient(pdata, mu, mesh.neighbors, grad)
         grad_phi = -grad + sigma[:, None] * normals
-        if previous is None:
-            dmu_dt = np.zeros_like(mu)
-        elif previous.mu_body_prev is None:
-            dmu_dt = (mu - previous.mu_body) / dt
-        else:
-            # BDF2 on a non-uniform grid: h1 = t_n - t_n-1, h2 = t_n-1 - t_n-2
-            h1, h2 = dt, previous.t - previous.t_prev
-            dmu_dt = (
-                mu * (2 * h1 + h2) / (h1 * (h1 + h2))
-                - previous.mu_body * (h1 + h2) / (h1 * h2)
-                + previous.mu_body_prev * h1 / (h2 * (h1 + h2))
-            )
+        history = []
+        if previous is not None:
+            history.append((previous.t, previous.mu_body))
+            if previous.mu_body_prev is not None:
+                history.append((previous.t_prev, previous.mu_body_prev))
+        dmu_dt = backward_rate(mu, inp.t, history)
         v_rel = vpanel - self.free_stream
         bern = -dmu_dt + 0.5 * np.einsum("ij,ij->i", grad_phi, grad_phi)
         bern -= np.einsum("ij,ij->i", v_rel, grad_phi)

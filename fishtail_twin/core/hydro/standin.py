@@ -76,21 +76,9 @@ class StandInHydro:
         self._m = rho * np.pi * (0.5 * self._h) ** 2  # added mass per length, kg/m
         self._m_te = rho * np.pi * (0.5 * robot.fin_span_m) ** 2
         self._te_s = -robot.link_length_m[-1] - c
-        self._previous: tuple[float, np.ndarray] | None = None  # (t, qd) of the last call
-        self._before: tuple[float, np.ndarray] | None = None  # and of the call before it
-
-    def _qdd_seen(self, kin: LinkKinematics) -> np.ndarray:
-        """(qd_k - qd_{k-1}) / dt from the previous call (kin.qdd at the first call)."""
-        prev = self._previous
-        if prev is not None and kin.t == prev[0]:  # a retried step: same reference
-            prev = self._before
-        self._before, self._previous = prev, (kin.t, kin.qd.copy())
-        if prev is None or kin.t <= prev[0]:
-            return kin.qdd
-        return (kin.qd - prev[1]) / (kin.t - prev[0])
 
     def step(self, kin: LinkKinematics) -> HydroLoads:
-        """Loads at ``kin`` (no wake; remembers only the previous joint rates)."""
+        """Loads at ``kin`` (stateless: the stand-in has no wake memory)."""
         n = kin.n
         li = self._link
         phi = kin.angle[li]
@@ -104,6 +92,9 @@ class StandInHydro:
         acc = kin.joint_acc[li] + a_i[:, None] * perp - (w_i * w_i)[:, None] * d
         rho = self.robot.water_density_kg_m3
         w = np.einsum("ij,ij->i", nrm, vel + np.array([self.speed, 0.0]))
+        a_n = np.einsum("ij,ij->i", nrm, acc)
+        f_n = -(self._m * a_n + 0.5 * rho * DRAG_COEFFICIENT * self._h * np.abs(w) * w)
+        forces = (f_n * self._ds)[:, None] * nrm  # (P, 2), N
 
         # Lighthill trailing-edge thrust, along the fin chord toward the nose.
         last = n - 1
@@ -121,11 +112,6 @@ class StandInHydro:
             jac[mask, j, 1] = rel[mask, 0]
         jn = np.einsum("pjc,pc->pj", jac, nrm)
         added_mass = np.einsum("p,pj,pk->jk", self._m * self._ds, jn, jn)
-        # Added-mass convention of HydroLoads: the qdd-linear part of the acceleration uses
-        # the backward difference of qd, like the panel method's dphi/dt.
-        a_n = np.einsum("ij,ij->i", nrm, acc) + jn @ (self._qdd_seen(kin) - kin.qdd)
-        f_n = -(self._m * a_n + 0.5 * rho * DRAG_COEFFICIENT * self._h * np.abs(w) * w)
-        forces = (f_n * self._ds)[:, None] * nrm  # (P, 2), N
         q_h = np.einsum("pjc,pc->j", jac, forces)
         rel_te = kin.tip_xy[None, :] - kin.joint_xy
         q_h = q_h + (rel_te[:, 0] * f_te[1] - rel_te[:, 1] * f_te[0])
