@@ -2,14 +2,18 @@
 
 Runs one node of the twin in this process. The params files of ``--config`` that the node
 reads are passed first (``--ros-args --params-file ...``); ROS arguments given after them
-(``-p name:=value``, another ``--params-file``) override them.
+override them: another ``--params-file``, or ``-p name:=value``, which is passed on as a
+node-keyed params file so that it wins over the node-keyed defaults.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import tempfile
 from pathlib import Path
+
+import yaml
 
 from fishtail_twin.cli._common import add_config_argument
 
@@ -42,12 +46,34 @@ def node_arguments(name: str, config_dir: str | Path, extra: list[str] | None = 
     return out + list(extra or [])
 
 
+def _split_config(config: str | None, rest: list[str]) -> tuple[str | None, list[str]]:
+    """Take ``--config DIR`` given after the node name; anything else before ``--ros-args``
+    is an error (everything from ``--ros-args`` on goes to rclpy)."""
+    from fishtail_twin.errors import InputError
+
+    out: list[str] = []
+    i = 0
+    while i < len(rest) and rest[i] != "--ros-args":
+        a = rest[i]
+        if a == "--config" and i + 1 < len(rest):
+            config, i = rest[i + 1], i + 2
+        elif a.startswith("--config="):
+            config, i = a.split("=", 1)[1], i + 1
+        else:
+            raise InputError(f"unexpected argument {a!r}; ROS arguments go after --ros-args")
+    out += rest[i:]
+    return config, out
+
+
 def run(args: argparse.Namespace) -> int:
     from fishtail_twin.config import load_config
     from fishtail_twin.errors import InputError
     from fishtail_twin.ros.env import apply_ros_defaults
 
-    cfg = load_config(args.config)
+    config, ros_args = args.config, list(args.ros_args)
+    if args.name != "recorder":  # the recorder takes its own -o/-a/--topics here
+        config, ros_args = _split_config(config, ros_args)
+    cfg = load_config(config)
     module_name, _ = NODES[args.name]
     try:
         module = importlib.import_module(module_name)
@@ -56,4 +82,38 @@ def run(args: argparse.Namespace) -> int:
             raise
         raise InputError(f"the {args.name} node is not available ({module_name} missing)") from None
     apply_ros_defaults()
-    return int(module.main(node_arguments(args.name, cfg.directory, args.ros_args), cfg) or 0)
+    if args.name == "recorder":
+        return int(module.main(node_arguments(args.name, cfg.directory, ros_args), cfg) or 0)
+    ros_args, overrides = _take_param_overrides(ros_args)
+    with tempfile.TemporaryDirectory(prefix="fishtail_node_") as tmp:
+        if overrides:
+            # A -p override is keyed /** by rcl and would lose to the node-keyed params
+            # files; as a node-keyed file passed last it wins, as users expect.
+            path = Path(tmp) / "overrides.yaml"
+            fqn = f"{cfg.topics.namespace.rstrip('/')}/{args.name}"
+            path.write_text(yaml.safe_dump({fqn: {"ros__parameters": overrides}}))
+            ros_args = [*ros_args, "--ros-args", "--params-file", str(path)]
+        return int(module.main(node_arguments(args.name, cfg.directory, ros_args), cfg) or 0)
+
+
+def _take_param_overrides(args: list[str]) -> tuple[list[str], dict]:
+    """Pull ``-p/--param name:=value`` pairs out of ROS arguments (values parsed as YAML)."""
+    from fishtail_twin.errors import InputError
+
+    rest: list[str] = []
+    overrides: dict = {}
+    i = 0
+    while i < len(args):
+        if args[i] in ("-p", "--param") and i + 1 < len(args):
+            name, sep, value = args[i + 1].partition(":=")
+            if not sep or not name:
+                raise InputError(f"expected -p name:=value, got {args[i + 1]!r}")
+            try:
+                overrides[name] = yaml.safe_load(value)
+            except yaml.YAMLError:
+                raise InputError(f"cannot parse the value of -p {args[i + 1]!r}") from None
+            i += 2
+        else:
+            rest.append(args[i])
+            i += 1
+    return rest, overrides

@@ -98,6 +98,11 @@ class LaunchResult:
         return d
 
 
+def _check_duration(sim_time_s: float) -> None:
+    if not (math.isfinite(sim_time_s) and sim_time_s > 0):
+        raise InputError(f"--duration must be a finite time > 0 s, got {sim_time_s!r}")
+
+
 def _tail(path: str, n: int = _TAIL_LINES) -> list[str]:
     try:
         with open(path, errors="replace") as f:
@@ -416,8 +421,7 @@ class TwinLaunch:
         """
         from std_msgs.msg import Float64
 
-        if not (math.isfinite(sim_time_s) and sim_time_s > 0):
-            raise InputError(f"--duration must be a finite time > 0 s, got {sim_time_s!r}")
+        _check_duration(sim_time_s)
         dt_ns = int(round(self.cfg.chain.dt_s * 1e9))
         target_ns = (int(round(sim_time_s * 1e9)) // dt_ns) * dt_ns
         if not self._started:
@@ -661,6 +665,7 @@ def launch_twin(
     is called once the graph is up, just before sim time starts; ``on_progress(t)`` as
     sim time advances.
     """
+    _check_duration(duration_s)
     with TwinLaunch(config_dir, **options) as twin:
         try:
             twin.start()

@@ -185,6 +185,16 @@ def test_bad_parameter_refused_at_start_up(tmp_path):
     assert proc.returncode == 2
     assert "key 'amplitude_pa'" in proc.stderr and "rated_pressure_pa" in proc.stderr
     assert "Traceback" not in proc.stderr
+    # The same through -p, which must win over the node-keyed pump.yaml.
+    proc = subprocess.run(
+        [sys.executable, "-m", "fishtail_twin", "node", "pump", "--ros-args"]
+        + ["-p", "frequency_hz:=-1.0"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 2
+    assert "key 'frequency_hz': expected a value > 0 (in Hz), got -1.0" in proc.stderr
 
 
 def test_direct_mode_follows_pressure_command():
