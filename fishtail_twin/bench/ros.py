@@ -24,6 +24,7 @@ from pathlib import Path
 from fishtail_twin.config import load_config
 from fishtail_twin.core.scenario import make_water
 from fishtail_twin.core.twin import Twin
+from fishtail_twin.errors import FishtailError
 from fishtail_twin.ros.launch import TwinLaunch
 
 NAME = "ros"
@@ -70,19 +71,25 @@ def _launched(config: Path, duration: float, work: Path, **kw) -> tuple[float, f
 def run(quick: bool = False) -> str:
     duration = 1.0 if quick else 5.0
     rows = []
+    failed: list[str] = []
     with tempfile.TemporaryDirectory(prefix="fishtail_bench_ros_") as tmp:
         work = Path(tmp)
         for model in ("panel", "standin"):
             config = _config_dir(model, work)
             dt = load_config(config).chain.dt_s
             steps = int(round(duration / dt))
-            off = _offline(config, steps)
-            proc, rtf_proc = _launched(config, duration, work, record=work / f"bag_{model}")
-            comp, rtf_comp = _launched(config, duration, work, composed=True)
+            try:
+                off = _offline(config, steps)
+                proc, rtf_proc = _launched(config, duration, work, record=work / f"bag_{model}")
+                comp, rtf_comp = _launched(config, duration, work, composed=True)
+            except (FishtailError, RuntimeError) as exc:
+                failed.append(f"- {model}: not measured, the run failed: {exc}")
+                continue
             rows.append((model, dt, off, proc, rtf_proc, comp, rtf_comp))
     lines = [
         f"Lockstep, default config, {duration:g} s of sim time after a 0.2 s warm-up "
-        f"(dt = {rows[0][1]:g} s). Real-time factor = sim time / wall time; messaging = "
+        f"(dt = {load_config().chain.dt_s:g} s). Real-time factor = sim time / wall time; "
+        "messaging = "
         "(launched - offline) / launched, per step.",
         "",
         "| water model | offline ms/step | offline RTF | launched (3 procs + recorder) "
@@ -92,12 +99,15 @@ def run(quick: bool = False) -> str:
     for model, dt, off, proc, rtf_p, comp, rtf_c in rows:
         lines.append(
             f"| {model} | {off * 1e3:.2f} | {dt / off:.2f} | {proc * 1e3:.2f} | {rtf_p:.2f} | "
-            f"{max(0.0, (proc - off) / proc):.0%} | {comp * 1e3:.2f} | {rtf_c:.2f} | "
-            f"{max(0.0, (comp - off) / comp):.0%} |"
+            f"{(proc - off) / proc:+.0%} | {comp * 1e3:.2f} | {rtf_c:.2f} | "
+            f"{(comp - off) / comp:+.0%} |"
         )
+    lines += ["", *failed] if failed else []
     lines += [
         "",
         "Targets (issue 5): launched RTF >= 2 with the default mesh; messaging <= 10 % of the "
-        "step. The stand-in row isolates the messaging cost (its physics is ~1 ms/step).",
+        "step. The stand-in row isolates the messaging cost (its physics is under 1 ms/step). "
+        "A negative messaging share means the launched twin beat the offline one (the pump "
+        "and the hydro node work in parallel processes).",
     ]
     return "\n".join(lines)
