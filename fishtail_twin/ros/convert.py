@@ -43,6 +43,8 @@ __all__ = [
     "joint_state_arrays",
     "stamped_array_msg",
     "stamped_array_from_msg",
+    "added_mass_msg",
+    "added_mass_from_msg",
     "wrench_msg",
     "wrench_arrays",
     "link_poses_msg",
@@ -172,6 +174,22 @@ def stamped_array_from_msg(msg: Float64MultiArray) -> tuple[float, np.ndarray]:
             f" for shape {shape}"
         )
     return float(data[0]), data[1:].reshape(shape)
+
+
+def added_mass_msg(t: float, added_mass: np.ndarray, acceleration: np.ndarray) -> Float64MultiArray:
+    """The lockstep added-mass message: M_a (N x N, kg*m^2) and, as an extra last row, the
+    acceleration a (rad/s^2) whose -M_a a is inside the hydro joint torques
+    (``HydroLoads.added_mass_acceleration``), as one stamped (N + 1) x N array."""
+    a = np.asarray(acceleration, dtype=np.float64)
+    return stamped_array_msg(t, np.vstack([added_mass, a[None, :]]), ["row", "col"])
+
+
+def added_mass_from_msg(msg: Float64MultiArray) -> tuple[float, np.ndarray, np.ndarray]:
+    """``(t, M_a, a)`` from an :func:`added_mass_msg` message."""
+    t, data = stamped_array_from_msg(msg)
+    if data.ndim != 2 or data.shape[0] != data.shape[1] + 1:
+        raise ValueError(f"not an added-mass message: shape {data.shape}, expected (N+1, N)")
+    return t, data[:-1], data[-1]
 
 
 # --------------------------------------------------------------------------- wrenches

@@ -117,9 +117,9 @@ class DynamicsNode(Node):
             self._try_step()
 
     def _on_added_mass(self, msg: Any) -> None:
-        t, m_a = convert.stamped_array_from_msg(msg)
+        t, m_a, acc = convert.added_mass_from_msg(msg)
         if t == self.state.t:
-            self._added[t] = m_a
+            self._added[t] = (m_a, acc)
             self._try_step()
 
     # ------------------------------------------------------------------ stepping
@@ -128,7 +128,7 @@ class DynamicsNode(Node):
         if ns1 not in self._pressure or ns0 not in self._torques or self.state.t not in self._added:
             return
         p1 = self._pressure.pop(ns1)
-        m_a = self._added.pop(self.state.t)
+        m_a, acc = self._added.pop(self.state.t)
         # Only joint_torques and added_mass enter structure_step; the rest is not sent.
         n = self.chain.n
         loads = HydroLoads(
@@ -140,8 +140,9 @@ class DynamicsNode(Node):
             link_forces=np.zeros((n, 3)),
             link_moments=np.zeros((n, 3)),
             power=0.0,
+            added_mass_acceleration=acc,
         )
-        # structure_step returns the coupling memory (qd_k, Q_rest,k); fed back next step.
+        # structure_step returns the coupling memory (Q_rest,k); fed back next step.
         self.state, self._rest = structure_step(
             self.chain, self.state, p1, loads, self._rest, dt=self.dt
         )

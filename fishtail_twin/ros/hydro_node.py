@@ -5,7 +5,8 @@ paired by stamp; see :mod:`fishtail_twin.ros.dynamics_node`) it rebuilds the lin
 kinematics with :meth:`Chain.kinematics`, calls the model's ``step(kin)`` once and
 publishes, all stamped with that state's sim time:
 
-* ``hydro/added_mass``: M_a (N x N, kg*m^2, stamped array) and ``hydro/joint_torques``
+* ``hydro/added_mass``: M_a (N x N, kg*m^2) plus, as a last row, the acceleration its
+  reaction in the torques uses (``convert.added_mass_msg``) and ``hydro/joint_torques``
   (JointState, effort = generalized hydro torques Q_h incl. -M_a qdd, N*m): the lockstep
   answer the dynamics node waits for;
 * ``hydro/wrench``: total force and moment on the fish, frame ``fish_body`` (force.x =
@@ -130,7 +131,8 @@ class HydroNode(Node):
         kin = self.chain.kinematics(state)
         loads = self.water.step(kin)
         self.steps += 1
-        self._pub_added.publish(convert.stamped_array_msg(t, loads.added_mass, ["row", "col"]))
+        a = loads.added_mass_acceleration if loads.added_mass_acceleration is not None else qdd
+        self._pub_added.publish(convert.added_mass_msg(t, loads.added_mass, a))
         self._pub_torques.publish(convert.joint_state_msg(ns, effort=loads.joint_torques))
         self._pub_wrench.publish(convert.wrench_msg(ns, loads.force, loads.moment))
         for i, pub in enumerate(self._pub_links):
