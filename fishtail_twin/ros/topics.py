@@ -7,6 +7,7 @@ import importlib
 from collections.abc import Callable
 from typing import Any
 
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -38,14 +39,27 @@ def qos_profile(spec: TopicSpec) -> QoSProfile:
 
 
 def publisher(node: Node, spec: TopicSpec, name: str | None = None) -> Publisher:
-    """A publisher for ``spec`` (``name`` overrides the topic name, e.g. per-link topics)."""
-    return node.create_publisher(message_class(spec), name or spec.name, qos_profile(spec))
+    """A publisher for ``spec`` (``name`` overrides the topic name, e.g. per-link topics).
+
+    No QoS event handlers: rclpy's default ones (incompatible QoS / type warnings) add
+    waitables that every executor spin rebuilds; the twin's QoS all come from one file.
+    """
+    return node.create_publisher(
+        message_class(spec),
+        name or spec.name,
+        qos_profile(spec),
+        event_callbacks=PublisherEventCallbacks(use_default_callbacks=False),
+    )
 
 
 def subscription(
     node: Node, spec: TopicSpec, callback: Callable[[Any], None], name: str | None = None
 ) -> Subscription:
-    """A subscription for ``spec`` calling ``callback(msg)``."""
+    """A subscription for ``spec`` calling ``callback(msg)`` (no QoS event handlers)."""
     return node.create_subscription(
-        message_class(spec), name or spec.name, callback, qos_profile(spec)
+        message_class(spec),
+        name or spec.name,
+        callback,
+        qos_profile(spec),
+        event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
     )
