@@ -45,10 +45,16 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
+from threadpoolctl import ThreadpoolController
 
 from fishtail_twin.core.hydro import _kernels as K
 from fishtail_twin.core.hydro.geometry import Mesh, check_vertices
 from fishtail_twin.errors import HydroError
+
+#: BLAS runs single-threaded for our small dense solves (N ~ 300-1000): measured here,
+#: OpenBLAS's 2 threads on a loaded 2-core machine took 1-350 ms for one N = 300 LU
+#: factorization, 1 thread 0.9-26 ms.
+_BLAS = ThreadpoolController()
 
 __all__ = [
     "StepInput",
@@ -391,8 +397,9 @@ class PanelSolver:
                     wc[n_te:], wpd[n_te:], mu_old.ravel(), centers, self.far_field_ratio, phi_w
                 )
                 rhs -= phi_w
-        lu = lu_factor(A, check_finite=False)
-        mu = lu_solve(lu, rhs, check_finite=False)
+        with _BLAS.limit(limits=1, user_api="blas"):
+            lu = lu_factor(A, check_finite=False)
+            mu = lu_solve(lu, rhs, check_finite=False)
         if not np.isfinite(mu).all():
             bad = int(np.argmax(~np.isfinite(mu)))
             raise HydroError(f"non-finite doublet strengths at t = {inp.t} (panel {bad})")
@@ -418,7 +425,8 @@ class PanelSolver:
         if inp.jacobian is not None:
             jac_p = inp.jacobian[mesh.panels].mean(axis=1)  # (Np, 3, ndof)
             nj = np.einsum("ij,ijk->ik", normals, jac_p)  # (Np, ndof)
-            dmu = lu_solve(lu, -(S @ nj), check_finite=False)
+            with _BLAS.limit(limits=1, user_api="blas"):
+                dmu = lu_solve(lu, -(S @ nj), check_finite=False)
             m_a = self.rho * (nj * areas[:, None]).T @ dmu
             added_mass = 0.5 * (m_a + m_a.T)
 

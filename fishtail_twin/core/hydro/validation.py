@@ -255,6 +255,7 @@ def _oscillating_wing(
     cycles: float,
     wake_max_rows: int | None = None,
     progress: Callable[[int], None] | None = None,
+    thickness: float = 0.12,
 ) -> dict[str, Any]:
     """Run a rigid wing (c = 1, U = 1) heaving y = -h0 sin(wt) and pitching
     alpha = a0 sin(wt + phase); return the time series of the last cycle and more."""
@@ -264,7 +265,7 @@ def _oscillating_wing(
     period = 2 * math.pi / w
     dt = period / dt_per_cycle
     n_steps = int(round(cycles * dt_per_cycle))
-    mesh = rectangular_wing(chord, aspect_ratio, n_chord, n_span)
+    mesh = rectangular_wing(chord, aspect_ratio, n_chord, n_span, thickness_ratio=thickness)
     rows = wake_max_rows or n_steps + 1
     solver = PanelSolver(
         mesh,
@@ -325,6 +326,7 @@ def theodorsen_case(
     n_span: int = 14,
     dt_per_cycle: int = 40,
     cycles: float = 3.0,
+    thickness: float = 0.12,
     progress: Callable[[int], None] | None = None,
 ) -> list[dict]:
     """Oscillating rectangular wing vs Theodorsen, midspan section of a high-AR wing.
@@ -348,6 +350,7 @@ def theodorsen_case(
             n_span,
             dt_per_cycle,
             cycles,
+            thickness=thickness,
             progress=progress,
         )
         motion_hat = -1j * h0  # h = -y = h0 sin(wt) = Re(-i h0 e^{iwt})
@@ -366,6 +369,7 @@ def theodorsen_case(
             n_span,
             dt_per_cycle,
             cycles,
+            thickness=thickness,
             progress=progress,
         )
         motion_hat = -1j * a0
@@ -391,6 +395,7 @@ def theodorsen_case(
         "panels": run["panels"],
         "dt_per_cycle": dt_per_cycle,
         "cycles": cycles,
+        "thickness": thickness,
     }
     return [
         _record(
@@ -417,6 +422,7 @@ def garrick_case(
     n_span: int = 14,
     dt_per_cycle: int = 40,
     cycles: float = 3.0,
+    thickness: float = 0.12,
     progress: Callable[[int], None] | None = None,
 ) -> list[dict]:
     """Pure heave mean thrust and efficiency vs Garrick (whole wing, last cycle)."""
@@ -431,6 +437,7 @@ def garrick_case(
         n_span,
         dt_per_cycle,
         cycles,
+        thickness=thickness,
         progress=progress,
     )
     sel = run["last"]
@@ -445,6 +452,7 @@ def garrick_case(
         "k": k,
         "amplitude": amplitude,
         "strouhal": st,
+        "thickness": thickness,
         "aspect_ratio": aspect_ratio,
         "n_chord": n_chord,
         "n_span": n_span,
