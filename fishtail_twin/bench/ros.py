@@ -16,7 +16,6 @@ launched rows time the run from ``run_until`` on, the offline row from its secon
 
 from __future__ import annotations
 
-import shutil
 import tempfile
 import time
 from pathlib import Path
@@ -25,21 +24,9 @@ from fishtail_twin.config import load_config
 from fishtail_twin.core.scenario import make_water
 from fishtail_twin.core.twin import Twin
 from fishtail_twin.errors import FishtailError
-from fishtail_twin.ros.launch import TwinLaunch
+from fishtail_twin.ros.launch import TwinLaunch, config_variant
 
 NAME = "ros"
-
-
-def _config_dir(model: str, work: Path) -> Path:
-    src = Path(load_config().directory)
-    dst = work / f"config_{model}"
-    shutil.copytree(src, dst)
-    hydro = dst / "hydro.yaml"
-    text = hydro.read_text()
-    for m in ("panel", "standin"):
-        text = text.replace(f"model: {m}", f"model: {model}")
-    hydro.write_text(text)
-    return dst
 
 
 def _offline(config: Path, steps: int) -> float:
@@ -75,7 +62,7 @@ def run(quick: bool = False) -> str:
     with tempfile.TemporaryDirectory(prefix="fishtail_bench_ros_") as tmp:
         work = Path(tmp)
         for model in ("panel", "standin"):
-            config = _config_dir(model, work)
+            config = config_variant(work / f"config_{model}", hydro={"model": model})
             dt = load_config(config).chain.dt_s
             steps = int(round(duration / dt))
             try:

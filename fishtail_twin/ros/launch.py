@@ -37,7 +37,14 @@ from fishtail_twin.errors import InputError, SimulationError
 from fishtail_twin.ros.env import ros_environment
 from fishtail_twin.ros.shm import cleanup_fastdds_shm
 
-__all__ = ["NodeStatus", "LaunchResult", "TwinLaunch", "launch_twin", "TWIN_NODES"]
+__all__ = [
+    "NodeStatus",
+    "LaunchResult",
+    "TwinLaunch",
+    "launch_twin",
+    "config_variant",
+    "TWIN_NODES",
+]
 
 #: The twin's nodes, in start order.
 TWIN_NODES = ("pump", "dynamics", "hydro")
@@ -96,6 +103,41 @@ class LaunchResult:
             k: {kk: vv for kk, vv in v.items() if kk != "name"} for k, v in d["nodes"].items()
         }
         return d
+
+
+def config_variant(
+    dst: str | os.PathLike,
+    base: str | os.PathLike | None = None,
+    **sections: dict[str, Any],
+) -> Path:
+    """Write a params-file directory: ``base``'s files with some fields replaced.
+
+    For example ``config_variant(tmp, hydro={"model": "standin"})`` is the default config
+    with the stand-in water model. Each replaced section is checked by its dataclass.
+
+    Returns:
+        The new directory (for ``TwinLaunch(config_dir=...)``).
+    """
+    import dataclasses
+    import shutil
+
+    from fishtail_twin.config import CONFIG_FILES, write_params_file
+
+    cfg = load_config(base)
+    out = Path(dst)
+    out.mkdir(parents=True, exist_ok=True)
+    for f in Path(cfg.directory).glob("*.yaml"):
+        shutil.copy(f, out / f.name)
+    for name, changes in sections.items():
+        if name not in CONFIG_FILES:
+            raise InputError(
+                f"unknown config section {name!r}; expected one of {list(CONFIG_FILES)}"
+            )
+        fname, node, _ = CONFIG_FILES[name]
+        obj = dataclasses.replace(getattr(cfg, name), **changes)
+        write_params_file(obj, out / fname, node, header=f"variant of {cfg.directory}/{fname}")
+    load_config(out)  # the whole variant must still be consistent
+    return out
 
 
 def _check_duration(sim_time_s: float) -> None:

@@ -1,4 +1,4 @@
-"""Launcher supervision: a killed node is named and the launch fails; CLI errors."""
+"""Launcher supervision: a killed node is named and the launch fails; SIGINT; CLI."""
 
 from __future__ import annotations
 
@@ -10,13 +10,19 @@ import sys
 
 import pytest
 
-from fishtail_twin.ros.launch import TwinLaunch
+from fishtail_twin.ros.launch import TwinLaunch, config_variant
 
 pytestmark = pytest.mark.ros
 
 
+@pytest.fixture(scope="module")
+def standin(tmp_path_factory):
+    """Stand-in water (cheap): these tests are about supervision, not physics."""
+    return config_variant(tmp_path_factory.mktemp("standin"), hydro={"model": "standin"})
+
+
 @pytest.mark.parametrize("victim", ["hydro", "pump"])
-def test_killed_node_is_detected(victim, capfd):
+def test_killed_node_is_detected(victim, standin, capfd):
     killed = []
 
     def kill_once(t: float) -> None:
@@ -24,7 +30,7 @@ def test_killed_node_is_detected(victim, capfd):
             os.kill(twin.procs[victim].pid, signal.SIGKILL)
             killed.append(t)
 
-    with TwinLaunch() as twin:
+    with TwinLaunch(standin) as twin:
         twin.start()
         result = twin.run_until(60.0, on_progress=kill_once)
     assert killed, "the run never reached t = 0.2 s"
@@ -40,8 +46,8 @@ def test_killed_node_is_detected(victim, capfd):
     assert f"node '{victim}' died" in err and "log lines" in err
 
 
-def test_launch_cli_json_and_bad_arguments():
-    cmd = [sys.executable, "-m", "fishtail_twin", "launch"]
+def test_launch_cli_json_and_bad_arguments(standin):
+    cmd = [sys.executable, "-m", "fishtail_twin", "launch", "--config", str(standin)]
     proc = subprocess.run(
         [*cmd, "--duration", "0.2", "--json"], capture_output=True, text=True, timeout=120
     )
@@ -56,10 +62,11 @@ def test_launch_cli_json_and_bad_arguments():
     assert bad.returncode == 2 and "--duration" in bad.stderr and "Traceback" not in bad.stderr
 
 
-def test_sigint_stops_every_node_cleanly():
+def test_sigint_stops_every_node_cleanly(standin):
     """Ctrl-C on the launcher is forwarded: every node exits 0, the launcher exits 130."""
     proc = subprocess.Popen(
-        [sys.executable, "-m", "fishtail_twin", "launch", "--duration", "600", "--json"],
+        [sys.executable, "-m", "fishtail_twin", "launch", "--config", str(standin)]
+        + ["--duration", "600", "--json"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import math
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -21,7 +20,7 @@ from rclpy.serialization import deserialize_message
 from fishtail_twin.config import load_config
 from fishtail_twin.ros import convert
 from fishtail_twin.ros.env import ros_environment
-from fishtail_twin.ros.launch import TwinLaunch
+from fishtail_twin.ros.launch import TwinLaunch, config_variant
 from fishtail_twin.ros.topics import message_class
 
 pytestmark = pytest.mark.ros
@@ -32,13 +31,7 @@ TARGET_N = 0.012  # below the ~0.026 N the stand-in gives at the default 300 kPa
 
 @pytest.fixture
 def standin_config(tmp_path):
-    src = load_config().directory
-    dst = tmp_path / "config"
-    shutil.copytree(src, dst)
-    hydro = dst / "hydro.yaml"
-    hydro.write_text(hydro.read_text().replace("model: panel", "model: standin"))
-    assert load_config(dst).hydro.model == "standin"
-    return dst
+    return config_variant(tmp_path / "config", hydro={"model": "standin"})
 
 
 def cycle_means(payloads, period_s):

@@ -1,7 +1,9 @@
 """The ROS twin's nodes, run as real processes in the session's isolated domain.
 
-Each test launches the twin for well under two simulated seconds. The water model is the
-one ``hydro.yaml`` selects; the offline reference uses the same one.
+Each test launches the twin for at most one simulated second. Message contents, ROS ==
+offline and determinism use the water model ``hydro.yaml`` selects (the panel method);
+the tests of the plumbing (composed / real-time / use_sim_time variants, pump parameters)
+use the cheap strip-theory stand-in, whose physics does not matter to them.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from fishtail_twin.core.pump import Pump
 from fishtail_twin.core.scenario import make_water
 from fishtail_twin.core.twin import Twin
 from fishtail_twin.ros import convert
-from fishtail_twin.ros.launch import TwinLaunch, launch_twin
+from fishtail_twin.ros.launch import TwinLaunch, config_variant, launch_twin
 from fishtail_twin.ros.topics import message_class
 
 pytestmark = pytest.mark.ros
@@ -41,9 +43,26 @@ COLLECT = [
 ]
 
 
+SHORT = int(round(0.3e9)) // DT_NS  # steps of the variant runs
+VARIANT_TOPICS = [T.joint_states.name, T.hydro_wrench.name, T.pressure.name]
+
+
 def decode(result, spec):
     cls = message_class(spec)
     return [deserialize_message(b, cls) for b in result.messages[spec.name]]
+
+
+@pytest.fixture(scope="module")
+def standin_dir(tmp_path_factory):
+    """The default config with the cheap stand-in water: for tests of the plumbing only."""
+    return config_variant(tmp_path_factory.mktemp("standin"), hydro={"model": "standin"})
+
+
+@pytest.fixture(scope="module")
+def standin_run(standin_dir):
+    r = launch_twin(standin_dir, SHORT * DT_NS * 1e-9, collect=VARIANT_TOPICS)
+    assert r.ok, r.message
+    return r
 
 
 @pytest.fixture(scope="module")
@@ -90,9 +109,11 @@ def test_message_contents_and_units(run1):
         np.linalg.norm(np.diff(xy, axis=0), axis=1), CFG.robot.link_length_m[:-1], rtol=1e-12
     )
     np.testing.assert_allclose(ang, np.cumsum(js[-1].position), rtol=1e-12, atol=1e-15)
-    # Added mass: symmetric, positive definite N x N, kg*m^2.
-    t, m_a = convert.stamped_array_from_msg(decode(run1, T.hydro_added_mass)[-1])
-    assert m_a.shape == (CFG.robot.n_links,) * 2
+    # Added mass: symmetric, positive definite N x N, kg*m^2, and the (N,) acceleration
+    # whose reaction the torques hold.
+    t, m_a, acc = convert.added_mass_from_msg(decode(run1, T.hydro_added_mass)[-1])
+    assert t == pytest.approx(DURATION, rel=1e-12)
+    assert m_a.shape == (CFG.robot.n_links,) * 2 and acc.shape == (CFG.robot.n_links,)
     np.testing.assert_allclose(m_a, m_a.T, rtol=1e-12, atol=1e-18)
     assert np.all(np.linalg.eigvalsh(m_a) > 0)
     # Markers at markers_rate_hz in sim time: the tail, plus panels and wake for the panel
@@ -139,18 +160,17 @@ SIM_TIME = {n: ["-p", "use_sim_time:=true"] for n in ("pump", "dynamics", "hydro
 @pytest.mark.parametrize(
     "kwargs", [{"composed": True}, {"mode": "realtime"}, {"node_args": SIM_TIME}]
 )
-def test_composed_realtime_and_sim_time_give_the_same_payloads(run1, kwargs):
-    names = [T.joint_states.name, T.hydro_wrench.name]
-    short = int(round(0.3e9)) // DT_NS
-    r = launch_twin(duration_s=short * DT_NS * 1e-9, collect=names, **kwargs)
+def test_composed_realtime_and_sim_time_give_the_same_payloads(standin_dir, standin_run, kwargs):
+    r = launch_twin(standin_dir, SHORT * DT_NS * 1e-9, collect=VARIANT_TOPICS, **kwargs)
     assert r.ok, r.message
-    for name in names:
-        assert r.messages[name] == run1.messages[name][: short + 1], name
+    for name in VARIANT_TOPICS:
+        assert len(r.messages[name]) >= SHORT
+        assert r.messages[name] == standin_run.messages[name], name
 
 
-def test_runtime_parameter_change_and_refusal():
+def test_runtime_parameter_change_and_refusal(standin_dir):
     t_change = 0.4
-    with TwinLaunch(collect=[T.pressure.name]) as twin:
+    with TwinLaunch(standin_dir, collect=[T.pressure.name]) as twin:
         twin.start()
         twin.run_until(t_change)
         (bad,) = twin.set_parameters("pump", {"amplitude_pa": 4.0e5})
@@ -197,11 +217,11 @@ def test_bad_parameter_refused_at_start_up(tmp_path):
     assert "key 'frequency_hz': expected a value > 0 (in Hz), got -1.0" in proc.stderr
 
 
-def test_direct_mode_follows_pressure_command():
+def test_direct_mode_follows_pressure_command(standin_dir):
     from fishtail_twin.ros import topics
 
     command_pa = -1.2e5
-    with TwinLaunch(collect=[T.pressure.name]) as twin:
+    with TwinLaunch(standin_dir, collect=[T.pressure.name]) as twin:
         twin.start()
         twin.run_until(0.4)
         pub = topics.publisher(twin.node, T.pressure_command)
