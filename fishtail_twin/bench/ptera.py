@@ -136,8 +136,10 @@ def run(quick: bool = False) -> str:
     for free, who in bar:
         if who == "ptera":
             r = _run_ptera(case, free)
-        elif who == "naca0012":
-            r = run_ours(replace(case, section="naca0012"), free)
+        elif who == "naca0012":  # for its lift; one thread is the less load-sensitive timing
+            with _single_thread():
+                r = run_ours(replace(case, section="naca0012"), free)
+            r.solver += ", 1 thread"
         elif who == "ours-1t":
             with _single_thread():
                 r = run_ours(case, free)
@@ -190,11 +192,14 @@ def run(quick: bool = False) -> str:
             r_tot = ptera.total_s / ours.total_s
             ok = "yes" if min(r_med, r_tot) >= TARGET_SPEEDUP else "**no**"
             lines.append(
-                f"| {'free' if free else 'prescribed'} | {ours.solver} ({ours.threads} threads) "
+                f"| {'free' if free else 'prescribed'} | {ours.solver} "
                 f"| {r_med:.2f}x | {r_tot:.2f}x | >= {TARGET_SPEEDUP:g}x | {ok} |"
             )
     ours_p, ptera_p = best[(False, "ours")], best[(False, "ptera")]
     diff = abs(ours_p.cl_last_cycle(case)) / abs(ptera_p.cl_last_cycle(case)) - 1
+    dphase = _phase_deg(ours_p.cl_last_cycle(case), case) - _phase_deg(
+        ptera_p.cl_last_cycle(case), case
+    )
     lines += [
         "",
         "| compile | ours | Ptera |",
@@ -218,7 +223,9 @@ def run(quick: bool = False) -> str:
         "through finite-span downwash (Helmbold's steady lift-slope ratio to 2 pi at AR "
         f"{case.aspect_ratio:g} is {helmbold_slope(case.aspect_ratio) / (2 * math.pi):.2f}; "
         "the unsteady reduction at k = 0.5 is smaller). Our prescribed-wake thin plate "
-        f"and Ptera's lattice differ by {diff:+.1%} in C_L amplitude.",
+        f"and Ptera's lattice differ by {diff:+.1%} in C_L amplitude and by {dphase:+.0f} deg "
+        f"in lift phase (Ptera is {_phase_deg(ptera_p.cl_last_cycle(case), case) - phase_ref:+.0f} "
+        "deg from Theodorsen's).",
         f"- Threads: {os.cpu_count()} CPUs, NUMBA_NUM_THREADS = "
         f"{numba.config.NUMBA_NUM_THREADS}, threading layer {numba.threading_layer()}. Our "
         f"kernels use numba's {ours_p.threads} threads by default; the '1 thread' rows limit "
