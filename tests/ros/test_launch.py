@@ -84,3 +84,32 @@ def test_sigint_stops_every_node_cleanly(standin):
     result = json.loads(out)
     assert result["interrupted"] and result["sim_time_s"] < 600
     assert all(n["status"] == "stopped" and n["exit_code"] == 0 for n in result["nodes"].values())
+
+
+def test_launch_record_keeps_every_step(standin, tmp_path):
+    """--record starts the recorder and sim time waits for it: no step is missing."""
+    bag = tmp_path / "run"
+    cmd = [sys.executable, "-m", "fishtail_twin"]
+    proc = subprocess.run(
+        [*cmd, "launch", "--config", str(standin), "--duration", "0.4", "--record", str(bag)]
+        + ["--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    launched = json.loads(proc.stdout)
+    assert launched["nodes"]["recorder"]["exit_code"] == 0
+    info = subprocess.run(
+        [*cmd, "bag", "info", str(bag), "--json"], capture_output=True, text=True, timeout=60
+    )
+    assert info.returncode == 0, info.stderr
+    counts = {t["name"]: t["count"] for t in json.loads(info.stdout)["topics"]}
+    steps = launched["steps"]
+    assert steps == 20
+    # States t_0..t_20 and their wrenches (volatile QoS: only there if the recorder was
+    # subscribed before sim time started); pressures and clocks t_1..t_20.
+    assert counts["/fishtail/joint_states"] == steps + 1
+    assert counts["/fishtail/hydro/wrench"] == steps + 1
+    assert counts["/fishtail/pump/pressure"] == steps
+    assert counts["/clock"] == steps
