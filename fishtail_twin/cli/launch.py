@@ -15,12 +15,27 @@ HELP = "launch the ROS 2 twin: one process per node (or --composed), lockstep or
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_config_argument(parser)
     parser.add_argument(
-        "--duration", type=float, default=5.0, metavar="SIM_SECONDS", help="sim time to run"
+        "--duration",
+        type=float,
+        default=5.0,
+        metavar="SIM_SECONDS",
+        help="sim time to run (default 5; Ctrl-C stops earlier)",
     )
     parser.add_argument("--record", metavar="PATH", help="record every /fishtail topic to PATH")
-    parser.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
+    parser.add_argument(
+        "--mode",
+        choices=("lockstep", "realtime"),
+        default="lockstep",
+        help="lockstep: as fast as the physics allows, deterministic (default); "
+        "realtime: sim time follows the wall clock",
+    )
     parser.add_argument("--composed", action="store_true", help="all nodes in this process")
-    parser.add_argument("--domain-id", type=int, metavar="N", help="ROS_DOMAIN_ID (0..101)")
+    parser.add_argument(
+        "--domain-id",
+        type=int,
+        metavar="N",
+        help="ROS_DOMAIN_ID (0..101; default: the environment's)",
+    )
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
 
 
