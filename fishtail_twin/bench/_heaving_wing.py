@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -128,7 +128,6 @@ class Run:
     body_elements: int
     wake_elements: int
     threads: int
-    extra: dict = field(default_factory=dict)
 
     @property
     def total_s(self) -> float:

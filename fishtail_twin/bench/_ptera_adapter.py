@@ -25,7 +25,7 @@ import numpy as np
 from fishtail_twin.bench._heaving_wing import RHO, HeavingWingCase, Run
 from fishtail_twin.errors import FishtailError
 
-__all__ = ["ptera_available", "ptera_thread_ceiling", "run_ptera"]
+__all__ = ["ptera_available", "ptera_thread_ceiling", "require_ptera", "run_ptera"]
 
 PTERA_VERSION = "5.1.0"
 
@@ -40,9 +40,9 @@ def ptera_available() -> str | None:
         return None
 
 
-def _require() -> None:
-    found = ptera_available()
-    if found is None:
+def require_ptera() -> None:
+    """Raise a one-line FishtailError if pterasoftware is not installed."""
+    if ptera_available() is None:
         raise FishtailError(
             f"pterasoftware is not installed: pip install -e '.[bench]' "
             f"(pterasoftware=={PTERA_VERSION}; `make bench` does this)"
@@ -50,7 +50,10 @@ def _require() -> None:
 
 
 def ptera_thread_ceiling() -> int:
-    """Threads Ptera's kernel launches may use (3/4 of NUMBA_NUM_THREADS, at least 1)."""
+    """Threads Ptera's kernel launches may use (3/4 of NUMBA_NUM_THREADS, at least 1).
+
+    Read from Ptera's own (private) rule, which is stable for the pinned version.
+    """
     from pterasoftware import _aerodynamics_functions
 
     return int(_aerodynamics_functions._ceiling())
@@ -140,7 +143,7 @@ def _timed_solver_class():
 
 def run_ptera(case: HeavingWingCase, free_wake: bool) -> Run:
     """Run Ptera's unsteady ring VLM on the case with a prescribed or free wake."""
-    _require()
+    require_ptera()
     import numba
 
     t0 = time.perf_counter()

@@ -110,14 +110,14 @@ def run(quick: bool = False) -> str:
 
     from fishtail_twin.bench._heaving_wing import matched_case, run_ours, theodorsen_cl
     from fishtail_twin.bench._ptera_adapter import (
-        _require,
         ptera_available,
         ptera_thread_ceiling,
+        require_ptera,
     )
     from fishtail_twin.bench._ptera_adapter import run_ptera as _run_ptera
     from fishtail_twin.core.hydro.validation import helmbold_slope
 
-    _require()
+    require_ptera()
     load_start = os.getloadavg()
     case = matched_case()
     cl_ref = theodorsen_cl(case)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from fishtail_twin.bench._heaving_wing import (
     first_harmonic,
@@ -16,6 +17,7 @@ from fishtail_twin.bench._heaving_wing import (
     run_ours,
     theodorsen_cl,
 )
+from fishtail_twin.errors import InputError
 
 
 def test_matched_case_is_the_reference_setup():
@@ -71,3 +73,8 @@ def test_run_ours_keeps_every_wake_row():
     assert np.isfinite(run.cl).all()
     # one row shed per step, none dropped (Ptera's wake is not truncated either)
     assert run.wake_elements == case.n_steps * case.n_span
+
+
+def test_unknown_section_is_a_clear_input_error():
+    with pytest.raises(InputError, match="section must be"):
+        our_mesh(matched_case(section="naca0015"))
