@@ -122,6 +122,11 @@ def _record(case: str, params: dict, computed: float, reference: float | None, *
     return out
 
 
+def _series(**arrays: Any) -> dict[str, list[float]]:
+    """Time series for plots, under the record key ``_series`` (not part of the JSON)."""
+    return {k: np.asarray(v, dtype=float).tolist() for k, v in arrays.items()}
+
+
 # --------------------------------------------------------------------------- bodies
 def _translation_jacobian(mesh: Mesh, axis: int) -> np.ndarray:
     jac = np.zeros((mesh.vertices.shape[0], 3, 1))
@@ -154,6 +159,9 @@ def sphere_case(n_axial: int = 20) -> list[dict]:
             cp_max_abs_error=float(np.abs(cp - cp_ref).max()),
             cp_rms_error=float(np.sqrt(np.mean((cp - cp_ref) ** 2))),
             net_force_n=float(np.linalg.norm(res.total_force())),
+            _series=_series(
+                theta_deg=np.degrees(np.arccos(np.clip(cos_t, -1, 1))), cp=cp, cp_ref=cp_ref
+            ),
         )
     ]
 
@@ -410,6 +418,11 @@ def theodorsen_case(
             moment_amplitude=abs(cm_hat) / scale,
             moment_amplitude_ref=abs(cmr) / scale,
             wing_cl_amplitude=abs(cl3d_hat) / scale,
+            _series=_series(
+                t_over_period=(t - t[0]) * w / (2 * math.pi),
+                cl=run["cl_mid"][sel],
+                cl_ref=(clr * np.exp(1j * w * t)).real,
+            ),
         )
     ]
 
@@ -468,6 +481,11 @@ def garrick_case(
             quantity="mean thrust coefficient C_T (whole wing)",
             efficiency=ct / cp if cp else None,
             efficiency_ref=eta_ref,
+            _series=_series(
+                t_over_period=(run["t"][sel] - run["t"][sel][0]) * run["omega"] / (2 * math.pi),
+                ct=run["cx"][sel],
+                ct_ref_mean=np.full(int(sel.sum()), ct_ref),
+            ),
         )
     ]
 
@@ -525,7 +543,14 @@ def wagner_case(
             "panels": mesh.n_panels,
         }
         out.append(
-            _record("wagner", params, val, float(wagner_jones(s)), quantity="C_L(s)/C_L(steady)")
+            _record(
+                "wagner",
+                params,
+                val,
+                float(wagner_jones(s)),
+                quantity="C_L(s)/C_L(steady)",
+                _series=_series(s=s_vals, ratio=ratio, phi_jones=wagner_jones(s_vals)),
+            )
         )
     return out
 
@@ -605,6 +630,12 @@ def naca0012_case(
                 "Read, Hover & Triantafyllou 2003: C_T up to about 2.4 and efficiency up to "
                 "about 72 % (alpha_max = 15 deg) over St 0.1-0.5; inviscid panel methods "
                 "over-predict thrust at large alpha_max"
+            ),
+            _series=_series(
+                t_over_period=(t - t[0]) * run["omega"] / (2 * math.pi),
+                lateral_force_coefficient=run["cl"][sel],
+                pitch_moment_coefficient=run["cm_mid"][sel],
+                thrust_coefficient=run["cx"][sel],
             ),
         )
     ]
