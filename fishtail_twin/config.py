@@ -245,6 +245,7 @@ class HydroConfig:
     vortex_core_alpha: float = _f("1", ">0", "alpha_L of the core growth model")
     vortex_core_a1: float = _f("1", ">=0", "a_1 (eddy-viscosity factor) of the core model")
     vortex_core_initial_radius_m: float = _f("m", ">0", "core radius of a just-shed row")
+    threads: int = _f("1", ">=1", "numba and BLAS threads of the panel solver")
 
 
 @dataclass(frozen=True)

@@ -14,3 +14,7 @@
     vortex_core_alpha: 1.25643
     vortex_core_a1: 1.0e-4
     vortex_core_initial_radius_m: 0.002
+    # 1 thread: on 2 cores shared with the other twin nodes, numba's OpenMP threads spin
+    # and starve multi-threaded BLAS (measured 3-6 ms per step at 1 thread against
+    # 4-100 ms at 2 on the Ptera-matched wing, BENCHMARKS.md). Raise it on a dedicated box.
+    threads: 1

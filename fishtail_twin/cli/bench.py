@@ -10,7 +10,7 @@ from pathlib import Path
 from fishtail_twin.errors import InputError
 
 COMMAND = "bench"
-HELP = "run benchmarks (hydro, twin, ros, recorder, or all) and update BENCHMARKS.md"
+HELP = "run a benchmark suite (or all) and update BENCHMARKS.md; suites: fishtail_twin/bench/"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

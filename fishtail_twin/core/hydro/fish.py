@@ -41,6 +41,7 @@ from fishtail_twin.core.hydro.solver import (
     backward_rate,
     wake_corners,
 )
+from fishtail_twin.core.hydro.threads import set_solver_threads
 from fishtail_twin.core.kinematics import LinkKinematics
 from fishtail_twin.errors import HydroError
 
@@ -109,6 +110,7 @@ class FishHydro:
     def __init__(self, robot: RobotConfig, hydro: HydroConfig, density: str = "default") -> None:
         self.robot = robot
         self.hydro = hydro
+        set_solver_threads(hydro.threads)
         self.geometry: FishMeshKinematics = fish_mesh(robot, hydro, density)
         self.solver = PanelSolver(
             self.geometry.mesh,
