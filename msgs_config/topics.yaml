@@ -6,7 +6,7 @@
 /**:
   ros__parameters:
     namespace: /fishtail
-    markers_rate_hz: 5.0
+    markers_rate_hz: 2.0   # sim-time Hz; one panel+wake MarkerArray costs ~25 ms to convert in rclpy
     pressure:
       {name: /fishtail/pump/pressure, type: sensor_msgs/msg/FluidPressure,
        reliability: reliable, durability: transient_local, depth: 10}
