@@ -305,6 +305,9 @@ class RecorderConfig:
     discovery_period_s: float = _f("s", ">0", "how often the graph is scanned for new topics")
     queue_depth: int = _f("1", ">=1", "history depth of the recorder's subscriptions")
 
+    def __post_init__(self) -> None:
+        _validate_fields(self)
+
 
 # --------------------------------------------------------------------------- whole twin
 #: section name -> (file name, node key in the params file, dataclass)

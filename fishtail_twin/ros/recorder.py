@@ -47,6 +47,7 @@ from dataclasses import fields
 from typing import Any
 
 import rclpy
+import yaml
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
@@ -307,11 +308,17 @@ def record(
 
 
 def split_cli_args(args: Sequence[str]) -> tuple[list[str], dict[str, Any]]:
-    """Pull ``-o/--output PATH``, ``-a/--all`` and ``--topics T ...`` out of an argv.
+    """Pull ``-o/--output PATH``, ``-a/--all`` and ``--topics T ...`` out of an argv, and
+    read its ``-p NAME:=VALUE`` parameters.
 
     The launcher runs ``fishtail-twin node recorder -o PATH -a`` and ``cli/node.py`` puts
     those after the params files inside ``--ros-args``, so they are taken out wherever
     they are; the rest goes to ``rclpy.init``. None of them is a ROS argument.
+
+    ``-p`` values are returned as overrides too (parsed as YAML, as rcl does): rcl stores
+    them under ``/**``, and when a ``/**`` params file (``topics.yaml``) was given first, a
+    later node-keyed file (``recorder.yaml``) wins over them; constructor overrides win
+    over both.
 
     Returns:
         (the remaining argv, parameter overrides for :class:`Recorder`).
@@ -328,6 +335,12 @@ def split_cli_args(args: Sequence[str]) -> tuple[list[str], dict[str, Any]]:
         elif a in ("-a", "--all"):
             params["all"] = True
             i += 1
+        elif a in ("-p", "--param") and i + 1 < len(args) and ":=" in args[i + 1]:
+            name, _, value = args[i + 1].partition(":=")
+            if ":" not in name:  # "node:name:=value" is for another node
+                params[name] = yaml.safe_load(value)
+            rest += args[i : i + 2]
+            i += 2
         elif a == "--topics":
             i += 1
             names = []

@@ -143,15 +143,23 @@ def test_sigkill_loses_at_most_the_open_chunk_and_recover_indexes_the_rest(tmp_p
         assert make_reader(fh).get_summary().statistics.message_count == report["messages"]
 
 
-def test_unwritable_output_fails_at_start_up(tmp_path):
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        ([], "cannot create the bag directory: Not a directory"),
+        (["--ros-args", "-p", "compression:=brotli"], "key 'compression': expected one of"),
+    ],
+    ids=["unwritable", "bad-parameter"],
+)
+def test_bad_start_up_is_one_line_exit_2(tmp_path, extra, message):
     (tmp_path / "file").write_text("")
-    cmd = [sys.executable, "-m", "fishtail_twin", "node", "recorder", "-o"]
-    out = subprocess.run(
-        [*cmd, str(tmp_path / "file" / "bag"), "-a"], capture_output=True, text=True, timeout=30
-    )
+    bag = tmp_path / "file" / "bag" if not extra else tmp_path / "bag"
+    cmd = [sys.executable, "-m", "fishtail_twin", "node", "recorder", "-o", str(bag), "-a"]
+    out = subprocess.run([*cmd, *extra], capture_output=True, text=True, timeout=30)
     assert out.returncode == 2
-    assert "cannot create the bag directory: Not a directory" in out.stderr
+    assert message in out.stderr
     assert "Traceback" not in out.stderr
+    assert not bag.exists()  # nothing written before the parameters are checked
 
 
 def test_full_disk_stops_the_recorder_at_once_with_a_clear_error(tmp_path):
