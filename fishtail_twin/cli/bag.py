@@ -27,6 +27,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print JSON")
 
 
+def _bar(path: str, desc: str, quiet: bool):
+    """Progress bar over the bag's messages (stderr; off for --json or without a TTY)."""
+    from fishtail_twin.cli.simulate import progress_bar
+    from fishtail_twin.ros.bag.reader import BagReader
+
+    total = sum(t.count for t in BagReader(path).topics().values())
+    return progress_bar(total, desc, quiet)
+
+
 def run(args: argparse.Namespace) -> int:
     if args.bag_command == "info":
         from fishtail_twin.ros.bag.info import bag_info, format_info
@@ -47,13 +56,15 @@ def run(args: argparse.Namespace) -> int:
     if args.bag_command == "export":
         from fishtail_twin.ros.bag.export import export_csv
 
-        result = export_csv(args.path, args.csv)
+        with _bar(args.path, "export", False) as bar:
+            result = export_csv(args.path, args.csv, progress=bar.update)
         for topic, file in result["files"].items():
             print(f"{file}: {result['rows'][topic]} rows ({topic})")
         return 0
     from fishtail_twin.ros.bag.recover import recover_bag
 
-    result = recover_bag(args.path)
+    with _bar(args.path, "recover", args.json) as bar:
+        result = recover_bag(args.path, progress=bar.update)
     if args.json:
         print_json(result)
     else:

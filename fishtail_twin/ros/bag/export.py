@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import csv
 import os
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -61,8 +61,13 @@ def csv_name(topic: str) -> str:
     return topic.strip("/").replace("/", "__") + ".csv"
 
 
-def export_csv(path: str | os.PathLike, out_dir: str | os.PathLike) -> dict[str, Any]:
-    """Write ``<out_dir>/<topic>.csv`` for every topic of the bag at ``path``.
+def export_csv(
+    path: str | os.PathLike,
+    out_dir: str | os.PathLike,
+    progress: Callable[[int], object] | None = None,
+) -> dict[str, Any]:
+    """Write ``<out_dir>/<topic>.csv`` for every topic of the bag at ``path``;
+    ``progress(n)`` is called with each message decoded.
 
     Returns:
         ``{"files": {topic: csv path}, "rows": {topic: n}}``.
@@ -75,6 +80,8 @@ def export_csv(path: str | os.PathLike, out_dir: str | os.PathLike) -> dict[str,
         row = {"log_time_ns": t}
         row.update(flatten(msg))
         rows.setdefault(topic, []).append(row)
+        if progress is not None:
+            progress(1)
     files = {}
     for topic, items in rows.items():
         columns: dict[str, None] = {}

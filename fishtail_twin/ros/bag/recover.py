@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -22,11 +23,17 @@ from fishtail_twin.ros.bag.writer import BagWriter
 __all__ = ["recover_bag"]
 
 
-def recover_bag(path: str | os.PathLike, *, compression: str = "zstd") -> dict[str, Any]:
+def recover_bag(
+    path: str | os.PathLike,
+    *,
+    compression: str = "zstd",
+    progress: Callable[[int], object] | None = None,
+) -> dict[str, Any]:
     """Rewrite the bag at ``path`` (directory or bare ``.mcap``) with a complete index.
 
     Files that are already indexed are copied message for message too, so the whole bag
-    gets one consistent ``metadata.yaml``.
+    gets one consistent ``metadata.yaml``. ``progress(n)`` is called with each message
+    written (e.g. a progress bar's ``update``).
 
     Returns:
         ``{"path", "messages", "files", "damage": [str, ...]}``: what was written and, per
@@ -54,6 +61,8 @@ def recover_bag(path: str | os.PathLike, *, compression: str = "zstd") -> dict[s
                 single = BagReader(file)
                 for m in single.messages():
                     writer.write(m.topic, m.data, m.log_time_ns, m.publish_time_ns, m.sequence)
+                    if progress is not None:
+                        progress(1)
             count = writer.message_count
             files = [f.name for f in writer.files]
         if src.is_dir():
