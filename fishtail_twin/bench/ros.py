@@ -7,11 +7,12 @@ cheap that the cost left is almost all messaging) it measures the wall time per 
 * the launched twin in lockstep: 3 node processes plus the recorder;
 * the same launched in composed mode (one process, one executor, no recorder).
 
-The messaging fraction is (launched - offline) / launched wall time per step: the
-lockstep results are bit-identical to the offline twin (tests/ros/test_nodes.py), so
-the difference is the cost of ROS messaging, serialization and scheduling. Start-up
-(process launch, imports, discovery, numba cache load, first step) is excluded: the
-launched rows time the run from ``run_until`` on, the offline row from its second step.
+The messaging share is 1 - physics / wall time per step, both from the same launched run:
+the nodes time their own core calls (:mod:`fishtail_twin.ros.timing`). The lockstep
+results are bit-identical to the offline twin (tests/ros/test_nodes.py), so the rest of
+the step is ROS messaging, message conversion and scheduling. Start-up (process launch,
+imports, discovery, numba cache load, first step) is excluded: the launched rows time
+the run after a 0.2 s warm-up, the offline row from its second step.
 """
 
 from __future__ import annotations
@@ -39,8 +40,13 @@ def _offline(config: Path, steps: int) -> float:
     return (time.perf_counter() - t0) / steps
 
 
-def _launched(config: Path, duration: float, work: Path, **kw) -> tuple[float, float]:
-    """(wall s per step, real-time factor), from a warm start (first second excluded)."""
+def _launched(config: Path, duration: float, **kw) -> tuple[float, float, float]:
+    """(wall s per step, real-time factor, physics s per step), after a 0.2 s warm-up.
+
+    Physics per step is the mean time of the hydro node's water-model call plus the
+    dynamics node's structure step (the two run one after the other in lockstep), as the
+    nodes themselves measured it in this run.
+    """
     with TwinLaunch(config, **kw) as twin:
         twin.start()
         warm = twin.run_until(0.2)
@@ -51,8 +57,15 @@ def _launched(config: Path, duration: float, work: Path, **kw) -> tuple[float, f
         res = twin.run_until(0.2 + duration)
         if not res.ok:
             raise RuntimeError(res.message)
+    res = twin.result  # after stop(): with the nodes' physics timings
+    physics = 0.0
+    for name in ("hydro", "dynamics"):
+        st = res.nodes[name]
+        if not st.physics_calls or st.physics_calls < 2:
+            raise RuntimeError(f"the {name} node reported no physics timing")
+        physics += st.physics_rest_s / (st.physics_calls - 1)
     per_step = (res.wall_time_s - w0) / (res.steps - s0)
-    return per_step, (res.sim_time_s - t0) / (res.wall_time_s - w0)
+    return per_step, (res.sim_time_s - t0) / (res.wall_time_s - w0), physics
 
 
 def run(quick: bool = False) -> str:
@@ -67,34 +80,35 @@ def run(quick: bool = False) -> str:
             steps = int(round(duration / dt))
             try:
                 off = _offline(config, steps)
-                proc, rtf_proc = _launched(config, duration, work, record=work / f"bag_{model}")
-                comp, rtf_comp = _launched(config, duration, work, composed=True)
+                launched = _launched(config, duration, record=work / f"bag_{model}")
+                composed = _launched(config, duration, composed=True)
             except (FishtailError, RuntimeError) as exc:
                 failed.append(f"- {model}: not measured, the run failed: {exc}")
                 continue
-            rows.append((model, dt, off, proc, rtf_proc, comp, rtf_comp))
+            rows.append((model, dt, off, launched, composed))
     lines = [
         f"Lockstep, default config, {duration:g} s of sim time after a 0.2 s warm-up "
-        f"(dt = {load_config().chain.dt_s:g} s). Real-time factor = sim time / wall time; "
-        "messaging = "
-        "(launched - offline) / launched, per step.",
+        f"(dt = {load_config().chain.dt_s:g} s). RTF = sim time / wall time. Physics = the "
+        "water-model call + the structure step per step, as the nodes timed them in the "
+        "same run; messaging = 1 - physics / wall time per step (ROS transport, executor, "
+        "message conversion, scheduling).",
         "",
-        "| water model | offline ms/step | offline RTF | launched (3 procs + recorder) "
-        "ms/step | RTF | messaging | composed ms/step | RTF | messaging |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| water model | offline ms/step (RTF) | launched, 3 procs + recorder: ms/step | RTF "
+        "| physics ms | messaging | composed: ms/step | RTF | physics ms | messaging |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for model, dt, off, proc, rtf_p, comp, rtf_c in rows:
+    for model, dt, off, (p_step, p_rtf, p_phys), (c_step, c_rtf, c_phys) in rows:
         lines.append(
-            f"| {model} | {off * 1e3:.2f} | {dt / off:.2f} | {proc * 1e3:.2f} | {rtf_p:.2f} | "
-            f"{(proc - off) / proc:+.0%} | {comp * 1e3:.2f} | {rtf_c:.2f} | "
-            f"{(comp - off) / comp:+.0%} |"
+            f"| {model} | {off * 1e3:.2f} ({dt / off:.2f}) | {p_step * 1e3:.2f} | {p_rtf:.2f} | "
+            f"{p_phys * 1e3:.2f} | {1 - p_phys / p_step:.0%} | {c_step * 1e3:.2f} | "
+            f"{c_rtf:.2f} | {c_phys * 1e3:.2f} | {1 - c_phys / c_step:.0%} |"
         )
     lines += ["", *failed] if failed else []
     lines += [
         "",
         "Targets (issue 5): launched RTF >= 2 with the default mesh; messaging <= 10 % of the "
-        "step. The stand-in row isolates the messaging cost (its physics is under 1 ms/step). "
-        "A negative messaging share means the launched twin beat the offline one (the pump "
-        "and the hydro node work in parallel processes).",
+        "step. The stand-in row shows the messaging cost alone (its physics is under 1 ms "
+        "per step). The machine has 2 cores shared with other work, so timings vary by up "
+        "to ~2x between runs; the physics and messaging columns come from the same run.",
     ]
     return "\n".join(lines)

@@ -24,6 +24,7 @@ twin cannot keep up it logs the measured lag, at most once a second.
 
 from __future__ import annotations
 
+import sys
 import time
 from collections.abc import Sequence
 from typing import Any
@@ -41,6 +42,7 @@ from fishtail_twin.errors import ConfigError
 from fishtail_twin.ros import convert, topics
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.spin import run_node
+from fishtail_twin.ros.timing import StepTimer
 
 __all__ = ["DynamicsNode", "MODES", "main"]
 
@@ -81,6 +83,7 @@ class DynamicsNode(Node):
         self._last_lag_log = -1e9
         self.max_lag_s = 0.0
         self._published_ns = -1  # stamp of the last state published
+        self.timer = StepTimer()  # wall time of each structure step
         self._requested_ns = 0  # last /clock published
         t = self.topics
         self._pub_js = topics.publisher(self, t.joint_states)
@@ -143,15 +146,22 @@ class DynamicsNode(Node):
             added_mass_acceleration=acc,
         )
         # structure_step returns the coupling memory (Q_rest,k); fed back next step.
-        self.state, self._rest = structure_step(
-            self.chain, self.state, p1, loads, self._rest, dt=self.dt
-        )
+        with self.timer:
+            self.state, self._rest = structure_step(
+                self.chain, self.state, p1, loads, self._rest, dt=self.dt
+            )
         self.k += 1
         self.pressure_pa = p1
         if self.mode == "realtime":
             self._pace()
         else:
             self._publish_state()
+
+    def destroy_node(self) -> None:
+        if self.timer.times:
+            # stderr, not the logger: rosout is gone once SIGINT has shut the context down
+            print(f"[{self.get_fully_qualified_name()}] {self.timer.line()}", file=sys.stderr)
+        super().destroy_node()
 
     def _pace(self) -> None:
         """Real time: publish state_k at wall time t_k after the start, or now if late."""

@@ -23,6 +23,7 @@ The model is chosen by ``model`` in ``hydro.yaml``: ``panel`` (the panel method)
 from __future__ import annotations
 
 import dataclasses
+import sys
 from collections.abc import Sequence
 from typing import Any
 
@@ -36,6 +37,7 @@ from fishtail_twin.core.scenario import make_water
 from fishtail_twin.ros import convert, topics
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.spin import run_node
+from fishtail_twin.ros.timing import StepTimer
 
 __all__ = ["HydroNode", "tail_segments", "quad_edges", "main"]
 
@@ -89,6 +91,7 @@ class HydroNode(Node):
         self.water = make_water(cfg, hydro.model)
         self.get_logger().info(f"water model: {hydro.model} ({type(self.water).__name__})")
         self.steps = 0
+        self.timer = StepTimer()  # wall time of each water-model step
         self._q: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._qdd: dict[int, tuple[float, np.ndarray]] = {}
         self._done_ns = -1
@@ -129,7 +132,8 @@ class HydroNode(Node):
                 del pending[old]
         state = ChainState(t, q, qd, qdd, qdd.copy(), np.zeros_like(q))
         kin = self.chain.kinematics(state)
-        loads = self.water.step(kin)
+        with self.timer:
+            loads = self.water.step(kin)
         self.steps += 1
         a = loads.added_mass_acceleration if loads.added_mass_acceleration is not None else qdd
         self._pub_added.publish(convert.added_mass_msg(t, loads.added_mass, a))
@@ -140,6 +144,12 @@ class HydroNode(Node):
         if ns - self._marker_ns >= self._marker_period_ns:
             self._marker_ns = ns
             self._publish_markers(ns, kin)
+
+    def destroy_node(self) -> None:
+        if self.steps:
+            # stderr, not the logger: rosout is gone once SIGINT has shut the context down
+            print(f"[{self.get_fully_qualified_name()}] {self.timer.line()}", file=sys.stderr)
+        super().destroy_node()
 
     def _publish_markers(self, ns: int, kin: LinkKinematics) -> None:
         segments = {"tail": tail_segments(kin)}

@@ -70,6 +70,11 @@ class NodeStatus:
     status: str = "running"
     exit_code: int | None = None
     log: str = ""
+    #: physics timing the node reported (:mod:`fishtail_twin.ros.timing`): calls, the
+    #: first call's time and the total of the others, s (None: not reported).
+    physics_calls: int | None = None
+    physics_first_s: float | None = None
+    physics_rest_s: float | None = None
 
 
 @dataclass
@@ -644,6 +649,14 @@ class TwinLaunch:
         for sig in (signal.SIGINT, signal.SIGTERM):
             self._old_handlers[sig] = signal.signal(sig, handler)
 
+    @staticmethod
+    def _physics_from(st: NodeStatus, text: str) -> None:
+        from fishtail_twin.ros.timing import parse_line
+
+        found = parse_line(text)
+        if found is not None:
+            st.physics_calls, st.physics_first_s, st.physics_rest_s = found
+
     def stop(self, timeout_s: float | None = None) -> LaunchResult:
         """Stop every node (SIGINT, then SIGKILL after ``timeout_s``, default
         ``shutdown_timeout_s``), shut rclpy down; idempotent."""
@@ -672,7 +685,14 @@ class TwinLaunch:
                 killed = True
         if killed:
             cleanup_fastdds_shm()
+        for st in self.result.nodes.values():
+            if st.log and st.physics_calls is None:
+                self._physics_from(st, "".join(_tail(st.log, 50)))
         for node in self._inproc:
+            timer = getattr(node, "timer", None)
+            if timer is not None and timer.times:
+                name = type(node).__name__.removesuffix("Node").lower()
+                self._physics_from(self.result.nodes[name], timer.line())
             node.destroy_node()
             self.result.nodes[type(node).__name__.removesuffix("Node").lower()].status = "stopped"
         self._inproc = []
