@@ -41,6 +41,9 @@ __all__ = ["Player", "play", "parse_remaps"]
 
 CLOCK_TOPIC = "/clock"
 ACK_TIMEOUT_S = 2.0
+#: Writer history depth of the replay publishers: replay at -r > 1 can outpace a subscriber,
+#: and a reliable keep-last writer drops what no longer fits before it is acknowledged.
+REPLAY_DEPTH = 1000
 
 
 def parse_remaps(items: Iterable[str]) -> dict[str, str]:
@@ -97,7 +100,7 @@ class Player(Node):
             info = recorded[name]
             msg_type = import_message_type(info.type)
             self.publishers_by_topic[name] = self.create_publisher(
-                msg_type, remap.get(name, name), to_rclpy(info.qos)
+                msg_type, remap.get(name, name), to_rclpy(info.qos, min_depth=REPLAY_DEPTH)
             )
         self.clock_pub = None
         if clock:

@@ -52,3 +52,19 @@ def test_stamp_of_little_and_big_endian_cdr():
     assert stamp_ns(le) == stamp_ns(be) == 3_000_000_250
     neg = b"\x00\x01\x00\x00" + (-1).to_bytes(4, "little", signed=True) + bytes(4)
     assert stamp_ns(neg) == 0
+
+
+def test_replay_qos_is_compatible_with_every_recorded_offer():
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+
+    from fishtail_twin.ros.bag.qos import qos_dict, to_rclpy
+
+    mixed = [qos_dict(), qos_dict(reliability="best_effort", depth=50)]
+    q = to_rclpy(mixed, min_depth=10)
+    assert q.reliability == ReliabilityPolicy.BEST_EFFORT and q.depth == 50
+    latched = [qos_dict(durability="transient_local"), qos_dict(durability="transient_local")]
+    q = to_rclpy(latched, min_depth=1000)
+    assert q.durability == DurabilityPolicy.TRANSIENT_LOCAL and q.depth == 1000
+    q = to_rclpy([], min_depth=10)  # nothing recorded: reliable, volatile
+    assert q.reliability == ReliabilityPolicy.RELIABLE
+    assert q.durability == DurabilityPolicy.VOLATILE
