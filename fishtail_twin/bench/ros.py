@@ -103,6 +103,15 @@ def run(quick: bool = False) -> str:
             f"{p_phys * 1e3:.2f} | {1 - p_phys / p_step:.0%} | {c_step * 1e3:.2f} | "
             f"{c_rtf:.2f} | {c_phys * 1e3:.2f} | {1 - c_phys / c_step:.0%} |"
         )
+    for model, _, _, (p_step, p_rtf, p_phys), _ in rows:
+        if model == "panel":
+            share = 1 - p_phys / p_step
+            lines += [
+                "",
+                f"Default mesh, launched: RTF {p_rtf:.2f} (target >= 2: "
+                f"{'met' if p_rtf >= 2 else 'not met'}), messaging {share:.0%} of the step "
+                f"(target <= 10 %: {'met' if share <= 0.10 else 'not met'}).",
+            ]
     lines += ["", *failed] if failed else []
     lines += [
         "",
