@@ -17,6 +17,7 @@ the run after a 0.2 s warm-up, the offline row from its second step.
 
 from __future__ import annotations
 
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -70,6 +71,8 @@ def _launched(config: Path, duration: float, **kw) -> tuple[float, float, float]
 
 def run(quick: bool = False) -> str:
     duration = 1.0 if quick else 5.0
+    # A domain of its own, so that no other twin on this machine (domain 0) joins in.
+    domain = 1 + os.getpid() % 100
     rows = []
     failed: list[str] = []
     with tempfile.TemporaryDirectory(prefix="fishtail_bench_ros_") as tmp:
@@ -80,8 +83,10 @@ def run(quick: bool = False) -> str:
             steps = int(round(duration / dt))
             try:
                 off = _offline(config, steps)
-                launched = _launched(config, duration, record=work / f"bag_{model}")
-                composed = _launched(config, duration, composed=True)
+                launched = _launched(
+                    config, duration, record=work / f"bag_{model}", domain_id=domain
+                )
+                composed = _launched(config, duration, composed=True, domain_id=domain)
             except (FishtailError, RuntimeError) as exc:
                 failed.append(f"- {model}: not measured, the run failed: {exc}")
                 continue

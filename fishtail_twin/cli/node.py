@@ -46,9 +46,11 @@ def node_arguments(name: str, config_dir: str | Path, extra: list[str] | None = 
     return out + list(extra or [])
 
 
-def _split_config(config: str | None, rest: list[str]) -> tuple[str | None, list[str]]:
-    """Take ``--config DIR`` given after the node name; anything else before ``--ros-args``
-    is an error (everything from ``--ros-args`` on goes to rclpy)."""
+def _split_config(
+    config: str | None, rest: list[str], keep_others: bool = False
+) -> tuple[str | None, list[str]]:
+    """Take ``--config DIR`` given after the node name. Anything else before ``--ros-args``
+    is kept if ``keep_others``, else an error (from ``--ros-args`` on it goes to rclpy)."""
     from fishtail_twin.errors import InputError
 
     out: list[str] = []
@@ -59,6 +61,9 @@ def _split_config(config: str | None, rest: list[str]) -> tuple[str | None, list
             config, i = rest[i + 1], i + 2
         elif a.startswith("--config="):
             config, i = a.split("=", 1)[1], i + 1
+        elif keep_others:
+            out.append(a)
+            i += 1
         else:
             raise InputError(f"unexpected argument {a!r}; ROS arguments go after --ros-args")
     out += rest[i:]
@@ -70,9 +75,8 @@ def run(args: argparse.Namespace) -> int:
     from fishtail_twin.errors import InputError
     from fishtail_twin.ros.env import apply_ros_defaults
 
-    config, ros_args = args.config, list(args.ros_args)
-    if args.name != "recorder":  # the recorder takes its own -o/-a/--topics here
-        config, ros_args = _split_config(config, ros_args)
+    # The recorder takes its own -o/-a/--topics before --ros-args; the others take nothing.
+    config, ros_args = _split_config(args.config, list(args.ros_args), args.name == "recorder")
     cfg = load_config(config)
     module_name, _ = NODES[args.name]
     try:
