@@ -55,10 +55,15 @@ def plot_forces_vs_time(
     cmap = plt.get_cmap("viridis")
     for i, (p, a) in enumerate(sorted(runs, key=lambda r: r[0])):
         c = cmap(0.15 + 0.7 * i / max(len(runs) - 1, 1))
-        ax_t.plot(a["t"], a["thrust_n"] * 1e3, color=c, lw=1.2)
+        ax_t.plot(a["t"], a["thrust_n"] * 1e3, color=c, lw=1.2, label=f"{p / 1e3:.0f} kPa")
         ax_s.plot(a["t"], a["side_force_n"] * 1e3, color=c, lw=1.2)
-        _label_end(ax_t, a["t"], a["thrust_n"] * 1e3, f"{p / 1e3:.0f} kPa", c)
-        _label_end(ax_s, a["t"], a["side_force_n"] * 1e3, f"{p / 1e3:.0f} kPa", c)
+    ax_t.legend(
+        title="pump pressure",
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        frameon=False,
+        fontsize=8,
+    )
     ax_t.set_ylabel("thrust $F_x$ [mN]")
     ax_s.set_ylabel("side force $F_y$ [mN]")
     ax_s.set_xlabel("time [s]")
