@@ -22,8 +22,6 @@ from __future__ import annotations
 
 import math
 import os
-import signal
-import subprocess
 import sys
 import tempfile
 import time
@@ -35,7 +33,7 @@ from typing import Any
 from fishtail_twin.config import TwinConfig, load_config
 from fishtail_twin.errors import InputError, SimulationError
 from fishtail_twin.ros.env import ros_environment
-from fishtail_twin.ros.shm import cleanup_fastdds_shm
+from fishtail_twin.ros.processes import NodeProcesses, NodeStatus, SignalLatch, log_tail
 
 __all__ = [
     "NodeStatus",
@@ -49,32 +47,6 @@ __all__ = [
 #: The twin's nodes, in start order.
 TWIN_NODES = ("pump", "dynamics", "hydro")
 _MODES = ("lockstep", "realtime")
-_TAIL_LINES = 15
-
-
-@dataclass
-class NodeStatus:
-    """What became of one node.
-
-    Attributes:
-        name: node (``pump``, ``dynamics``, ``hydro``, ``recorder``).
-        pid: its process id (this process's in composed mode).
-        status: ``running``, ``stopped`` (ended cleanly when asked), ``killed`` (did not stop
-            in time), or ``died`` (ended on its own).
-        exit_code: process exit code (negative: signal), None while running.
-        log: its stdout/stderr file.
-    """
-
-    name: str
-    pid: int
-    status: str = "running"
-    exit_code: int | None = None
-    log: str = ""
-    #: physics timing the node reported (:mod:`fishtail_twin.ros.timing`): calls, the
-    #: first call's time and the total of the others, s (None: not reported).
-    physics_calls: int | None = None
-    physics_first_s: float | None = None
-    physics_rest_s: float | None = None
 
 
 @dataclass
@@ -150,14 +122,6 @@ def _check_duration(sim_time_s: float) -> None:
         raise InputError(f"--duration must be a finite time > 0 s, got {sim_time_s!r}")
 
 
-def _tail(path: str, n: int = _TAIL_LINES) -> list[str]:
-    try:
-        with open(path, errors="replace") as f:
-            return f.readlines()[-n:]
-    except OSError:
-        return []
-
-
 class TwinLaunch:
     """The launched twin, step by step. Use as a context manager (``stop`` on exit).
 
@@ -216,18 +180,17 @@ class TwinLaunch:
         self.echo = echo
         self.env = ros_environment(domain_id)
         self.env["ROS_LOG_DIR"] = str(self.log_dir)
-        self.procs: dict[str, subprocess.Popen] = {}
-        self.result = LaunchResult(mode=mode, composed=composed)
+        self._procs = NodeProcesses()
+        self.result = LaunchResult(mode=mode, composed=composed, nodes=self._procs.status)
         self._ctx = None
         self._executor = None
         self._node = None
-        self._inproc: list[Any] = []
+        self._inproc: dict[str, Any] = {}  # composed mode: the nodes by name
         self._last_ns = -1
         self._collected = 0
         self._lag_warned = -1e9
         self._thrust: list[tuple[int, float]] = []
-        self._signal = 0
-        self._old_handlers: dict[int, Any] = {}
+        self._latch = SignalLatch()
         self._t_run0 = 0.0
         self._t_paused = 0.0
         self._started = False
@@ -240,24 +203,15 @@ class TwinLaunch:
         self.stop()
 
     # ------------------------------------------------------------------ start
+    @property
+    def procs(self) -> dict[str, Any]:
+        """The node processes (``subprocess.Popen``) by node name."""
+        return self._procs.procs
+
     def _spawn(self, name: str, extra: list[str]) -> None:
-        log = self.log_dir / f"{name}.log"
         cmd = [sys.executable, "-m", "fishtail_twin", "node", "--config", self.cfg.directory, name]
-        if name != "recorder":
-            cmd += ["--ros-args", *extra]
-        else:
-            cmd += extra
-        with open(log, "w") as out:
-            proc = subprocess.Popen(
-                cmd,
-                stdout=out,
-                stderr=subprocess.STDOUT,
-                stdin=subprocess.DEVNULL,
-                env=self.env,
-                start_new_session=True,  # signals are forwarded by us, not by the terminal
-            )
-        self.procs[name] = proc
-        self.result.nodes[name] = NodeStatus(name=name, pid=proc.pid, log=str(log))
+        cmd += extra if name == "recorder" else ["--ros-args", *extra]
+        self._procs.spawn(name, cmd, self.log_dir / f"{name}.log", self.env)
 
     def _node_extra(self, name: str) -> list[str]:
         extra = list(self.node_args.get(name, []))
@@ -278,7 +232,7 @@ class TwinLaunch:
         from rclpy.signals import SignalHandlerOptions
 
         t0 = time.monotonic()
-        self._install_signal_handlers()
+        self._latch.__enter__()
         os.environ.update(
             {
                 k: v
@@ -350,7 +304,7 @@ class TwinLaunch:
         }
         for name in TWIN_NODES:
             node = makers[name]()
-            self._inproc.append(node)
+            self._inproc[name] = node
             self._executor.add_node(node)
             self.result.nodes[name] = NodeStatus(name=name, pid=os.getpid())
 
@@ -422,7 +376,7 @@ class TwinLaunch:
             self._check_alive()
             if not self.result.ok:
                 raise SimulationError(self.result.message)
-            if self._signal:
+            if self._latch.signum:
                 raise SimulationError("interrupted while waiting for the graph")
             self._executor.spin_once(timeout_sec=0.05)
             found = {n for n, space in self._node.get_node_names_and_namespaces() if space == ns}
@@ -451,7 +405,7 @@ class TwinLaunch:
         if self.echo:
             for name, st in self.result.nodes.items():
                 if st.log:
-                    lines = _tail(st.log, 5)
+                    lines = log_tail(st.log, 5)
                     print(f"--- last {len(lines)} log lines of {name} ---", file=sys.stderr)
                     sys.stderr.writelines(lines)
         raise SimulationError(
@@ -480,9 +434,9 @@ class TwinLaunch:
         last_seen, last_change = self._last_ns, time.monotonic()
         end = last_change
         while self.result.ok:
-            if self._signal:
+            if self._latch.signum:
                 self.result.interrupted = True
-                self.result.message = f"interrupted by signal {self._signal}"
+                self.result.message = f"interrupted by signal {self._latch.signum}"
                 break
             self._check_alive()
             if not self.result.ok:
@@ -540,13 +494,9 @@ class TwinLaunch:
             self._fail("composed", f"a node callback raised {type(exc).__name__}: {exc}")
 
     def _check_alive(self) -> None:
-        for name, proc in self.procs.items():
-            code = proc.poll()
-            if code is not None and self.result.nodes[name].status == "running":
-                self.result.nodes[name].status = "died"
-                self.result.nodes[name].exit_code = code
-                self._fail(name, f"node '{name}' died (exit code {code})")
-                return
+        name = self._procs.first_dead()
+        if name is not None:
+            self._fail(name, f"node '{name}' died (exit code {self.result.nodes[name].exit_code})")
 
     def _fail(self, name: str | None, message: str) -> None:
         self.result.ok = False
@@ -555,7 +505,7 @@ class TwinLaunch:
         if self.echo:
             print(f"fishtail-twin launch: {message}", file=sys.stderr)
             if name in self.result.nodes and self.result.nodes[name].log:
-                lines = _tail(self.result.nodes[name].log)
+                lines = log_tail(self.result.nodes[name].log)
                 print(f"--- last {len(lines)} log lines of {name} ---", file=sys.stderr)
                 sys.stderr.writelines(lines)
         self.stop(self.stop_timeout_s)
@@ -637,18 +587,6 @@ class TwinLaunch:
             self._node.destroy_client(client)
 
     # ------------------------------------------------------------------ stop
-    def _install_signal_handlers(self) -> None:
-        import threading
-
-        if threading.current_thread() is not threading.main_thread():
-            return
-
-        def handler(signum: int, _frame: Any) -> None:
-            self._signal = signum
-
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            self._old_handlers[sig] = signal.signal(sig, handler)
-
     @staticmethod
     def _physics_from(st: NodeStatus, text: str) -> None:
         from fishtail_twin.ros.timing import parse_line
@@ -660,42 +598,17 @@ class TwinLaunch:
     def stop(self, timeout_s: float | None = None) -> LaunchResult:
         """Stop every node (SIGINT, then SIGKILL after ``timeout_s``, default
         ``shutdown_timeout_s``), shut rclpy down; idempotent."""
-        for proc in self.procs.values():
-            if proc.poll() is None:
-                try:
-                    proc.send_signal(signal.SIGINT)
-                except ProcessLookupError:
-                    pass
-        grace = self.shutdown_timeout_s if timeout_s is None else timeout_s
-        deadline = time.monotonic() + grace
-        killed = False
-        for name, proc in self.procs.items():
-            st = self.result.nodes[name]
-            try:
-                code = proc.wait(timeout=max(0.0, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                code = proc.wait()
-                killed = True
-                st.status = "killed"
-            if st.status == "running":
-                st.status = "stopped"
-            st.exit_code = code
-            if code is not None and code < 0 and code != -signal.SIGINT:
-                killed = True
-        if killed:
-            cleanup_fastdds_shm()
+        self._procs.stop(self.shutdown_timeout_s if timeout_s is None else timeout_s)
         for st in self.result.nodes.values():
             if st.log and st.physics_calls is None:
-                self._physics_from(st, "".join(_tail(st.log, 50)))
-        for node in self._inproc:
+                self._physics_from(st, "".join(log_tail(st.log, 50)))
+        for name, node in self._inproc.items():
             timer = getattr(node, "timer", None)
             if timer is not None and timer.times:
-                name = type(node).__name__.removesuffix("Node").lower()
                 self._physics_from(self.result.nodes[name], timer.line())
             node.destroy_node()
-            self.result.nodes[type(node).__name__.removesuffix("Node").lower()].status = "stopped"
-        self._inproc = []
+            self.result.nodes[name].status = "stopped"
+        self._inproc = {}
         if self._node is not None:
             self._node.destroy_node()
             self._node = None
@@ -704,9 +617,7 @@ class TwinLaunch:
 
             rclpy.try_shutdown(context=self._ctx)
             self._ctx = None
-        for sig, old in self._old_handlers.items():
-            signal.signal(sig, old)
-        self._old_handlers = {}
+        self._latch.__exit__()
         return self.result
 
 
