@@ -16,17 +16,10 @@ from pathlib import Path
 import yaml
 
 from fishtail_twin.cli._common import add_config_argument
+from fishtail_twin.ros.registry import NODES, params_files
 
 COMMAND = "node"
 HELP = "run one node of the twin (pump, dynamics, hydro, recorder) in this process"
-
-#: node -> (module with main(args, cfg), params files it reads, in order)
-NODES: dict[str, tuple[str, tuple[str, ...]]] = {
-    "pump": ("fishtail_twin.ros.pump_node", ("topics.yaml", "pump.yaml")),
-    "dynamics": ("fishtail_twin.ros.dynamics_node", ("topics.yaml", "robot.yaml", "chain.yaml")),
-    "hydro": ("fishtail_twin.ros.hydro_node", ("topics.yaml", "robot.yaml", "hydro.yaml")),
-    "recorder": ("fishtail_twin.ros.recorder", ("topics.yaml", "recorder.yaml")),
-}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -39,10 +32,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def node_arguments(name: str, config_dir: str | Path, extra: list[str] | None = None) -> list[str]:
     """The ROS arguments that give node ``name`` its params files, then ``extra``."""
-    _, files = NODES[name]
     out = ["--ros-args"]
-    for f in files:
-        out += ["--params-file", str(Path(config_dir) / f)]
+    for f in params_files([name], config_dir):
+        out += ["--params-file", f]
     return out + list(extra or [])
 
 

@@ -34,6 +34,7 @@ from fishtail_twin.config import TwinConfig, load_config
 from fishtail_twin.errors import InputError, SimulationError
 from fishtail_twin.ros.env import ros_environment
 from fishtail_twin.ros.processes import NodeProcesses, NodeStatus, SignalLatch, log_tail
+from fishtail_twin.ros.registry import TWIN_NODES, params_files
 
 __all__ = [
     "NodeStatus",
@@ -44,8 +45,6 @@ __all__ = [
     "TWIN_NODES",
 ]
 
-#: The twin's nodes, in start order.
-TWIN_NODES = ("pump", "dynamics", "hydro")
 _MODES = ("lockstep", "realtime")
 
 
@@ -275,16 +274,8 @@ class TwinLaunch:
             )
 
     def _composed_args(self) -> list[str]:
-        from fishtail_twin.cli.node import NODES
-
-        files: list[str] = []
-        for name in TWIN_NODES:
-            for f in NODES[name][1]:
-                path = str(Path(self.cfg.directory) / f)
-                if path not in files:
-                    files.append(path)
         args = ["--ros-args"]
-        for f in files:
+        for f in params_files(TWIN_NODES, self.cfg.directory):
             args += ["--params-file", f]
         args += ["-p", f"time_mode:={self.mode}"]
         for name in TWIN_NODES:

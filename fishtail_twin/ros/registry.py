@@ -1,0 +1,34 @@
+"""The twin's nodes: the module that runs each one and the params files it reads.
+
+Each module has ``main(args, cfg) -> int`` (``args``: ROS arguments; ``cfg``: the loaded
+:class:`~fishtail_twin.config.TwinConfig`). The files are passed in this order with
+``--params-file`` (later ones override earlier ones).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = ["NODES", "TWIN_NODES", "params_files"]
+
+#: node -> (module with main(args, cfg), params files it reads, in order)
+NODES: dict[str, tuple[str, tuple[str, ...]]] = {
+    "pump": ("fishtail_twin.ros.pump_node", ("topics.yaml", "pump.yaml")),
+    "dynamics": ("fishtail_twin.ros.dynamics_node", ("topics.yaml", "robot.yaml", "chain.yaml")),
+    "hydro": ("fishtail_twin.ros.hydro_node", ("topics.yaml", "robot.yaml", "hydro.yaml")),
+    "recorder": ("fishtail_twin.ros.recorder", ("topics.yaml", "recorder.yaml")),
+}
+
+#: The nodes of the twin itself (without the recorder), in start order.
+TWIN_NODES = ("pump", "dynamics", "hydro")
+
+
+def params_files(names: tuple[str, ...] | list[str], config_dir: str | Path) -> list[str]:
+    """The params files that the nodes ``names`` read, each once, in order."""
+    out: list[str] = []
+    for name in names:
+        for f in NODES[name][1]:
+            path = str(Path(config_dir) / f)
+            if path not in out:
+                out.append(path)
+    return out
