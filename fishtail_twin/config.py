@@ -245,6 +245,9 @@ class HydroConfig:
     vortex_core_alpha: float = _f("1", ">0", "alpha_L of the core growth model")
     vortex_core_a1: float = _f("1", ">=0", "a_1 (eddy-viscosity factor) of the core model")
     vortex_core_initial_radius_m: float = _f("m", ">0", "core radius of a just-shed row")
+    wake_body_smoothing_m: float = _f(
+        "m", ">=0", "min. layer over which an old wake panel's potential jump is smoothed"
+    )
     threads: int = _f("1", ">=1", "numba and BLAS threads of the panel solver")
 
 

@@ -14,6 +14,11 @@
     vortex_core_alpha: 1.25643
     vortex_core_a1: 1.0e-4
     vortex_core_initial_radius_m: 0.002
+    # the free wake of a tail beating in still water passes close to the thin fin; its
+    # potential jump at the fin's collocation points is smoothed over this layer (0: none;
+    # without it the default fish diverged in cycle 10, with 5 mm it ran 20 cycles stably,
+    # mean thrust within 2 % of the 10 mm value; BENCHMARKS.md)
+    wake_body_smoothing_m: 0.005
     # 1 thread: on 2 cores shared with the other twin nodes, numba's OpenMP threads spin
     # and starve multi-threaded BLAS (measured 3-6 ms per step at 1 thread against
     # 4-100 ms at 2 on the Ptera-matched wing, BENCHMARKS.md). Raise it on a dedicated box.

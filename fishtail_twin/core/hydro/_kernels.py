@@ -245,11 +245,21 @@ def doublet_potential(
     corners: np.ndarray,
     pdata: np.ndarray,
     mu: np.ndarray,
+    core: np.ndarray,
     points: np.ndarray,
     far_ratio: float,
     out: np.ndarray,
 ) -> None:
-    """Potential (M,) at points (M, 3) of doublet panels of strengths mu (Np,), m^2/s."""
+    """Potential (M,) at points (M, 3) of doublet panels of strengths mu (Np,), m^2/s.
+
+    ``core`` (Np,) m: the potential jump -mu across a panel is smoothed over a layer of
+    that half-thickness, Omega -> Omega |z| / sqrt(z^2 + core^2), with z the distance to
+    the panel's plane: a heuristic counterpart of the vortex core, so that a wake sheet
+    passing through a collocation point changes its potential continuously. It also damps
+    the panel's influence on points near its plane beside it, so it is only for free wakes
+    that wander near the body (the fish), not for a wake leaving a wing in its own plane.
+    0 = exact.
+    """
     for i in prange(points.shape[0]):
         px, py, pz = points[i, 0], points[i, 1], points[i, 2]
         acc = 0.0
@@ -259,10 +269,14 @@ def doublet_potential(
                 continue
             dx, dy, dz = px - pd[0], py - pd[1], pz - pd[2]
             r = math.sqrt(dx * dx + dy * dy + dz * dz)
-            if r > far_ratio * pd[7]:
+            if r > far_ratio * pd[7] and r > 3.0 * core[j]:
                 acc -= mu[j] * pd[6] * (pd[3] * dx + pd[4] * dy + pd[5] * dz) / (_FOUR_PI * r**3)
             else:
-                acc -= mu[j] * _solid_angle(px, py, pz, corners[j]) / _FOUR_PI
+                omega = _solid_angle(px, py, pz, corners[j])
+                if core[j] > 0.0:
+                    z = pd[3] * dx + pd[4] * dy + pd[5] * dz
+                    omega *= abs(z) / math.sqrt(z * z + core[j] * core[j])
+                acc -= mu[j] * omega / _FOUR_PI
         out[i] = acc
 
 

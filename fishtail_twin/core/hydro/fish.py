@@ -124,6 +124,7 @@ class FishHydro:
             core_a1=hydro.vortex_core_a1,
             nu=robot.water_kinematic_viscosity_m2_s,
             rigid_groups=self.geometry.rigid_groups(),
+            smoothing=hydro.wake_body_smoothing_m,
         )
         self.wake: WakeState | None = None
         self._wake_before: WakeState | None = None

@@ -245,6 +245,9 @@ class PanelSolver:
         shed_fraction: fraction of a step that the line leaving the trailing edge is convected
             in its first step (1 = the classic scheme; 0.5 puts each shed vortex at the
             middle of the interval of shedding it represents).
+        smoothing: half-thickness (m) over which the potential jump of an old wake panel
+            is smoothed at the body's collocation points (:func:`._kernels.doublet_potential`;
+            0 = exact, the default).
         rigid_groups: (Np,) int64 rigid group of each panel (-1: deforms). The caller
             promises that panels of one group >= 0 only ever move rigidly together, so their
             mutual influence-matrix blocks are computed once and kept (REFERENCE §6).
@@ -265,6 +268,7 @@ class PanelSolver:
         nu: float = 1e-6,
         rigid_groups: np.ndarray | None = None,
         shed_fraction: float = 0.5,
+        smoothing: float = 0.0,
     ) -> None:
         self.mesh = mesh
         self.rho = float(rho)
@@ -277,6 +281,7 @@ class PanelSolver:
         self.core_a1 = float(core_a1)
         self.nu = float(nu)
         self.shed_fraction = float(shed_fraction)
+        self.smoothing = float(smoothing)
         n = mesh.n_panels
         self._src = np.empty((n, n))
         self._dbl = np.empty((n, n))
@@ -332,6 +337,32 @@ class PanelSolver:
         out += self.free_stream
         return out
 
+    def _keep_outside(self, lines: np.ndarray, corners: np.ndarray, pdata: np.ndarray):
+        """Push wake points that the convection step carried into the body back out.
+
+        A point is inside when the unit doublet layer on the closed body has potential -1
+        there (Gauss; the solid angles sum to 4 pi). Such a point is moved along the normal
+        of the nearest panel to ``core_radius`` outside that panel's plane. Euler steps
+        with a desingularized body velocity otherwise let the free wake of a tail beating
+        in still water cross the thin fin, after which the Dirichlet problem sees wake
+        sheets cut through its collocation points and the solution blows up.
+        """
+        pts = np.ascontiguousarray(lines.reshape(-1, 3))
+        phi = np.empty(pts.shape[0])
+        ones = np.ones(pdata.shape[0])
+        K.doublet_potential(corners, pdata, ones, np.zeros_like(ones), pts, 1e30, phi)
+        inside = phi < -0.5
+        if not inside.any():
+            return lines
+        p_in = pts[inside]
+        d2 = ((p_in[:, None, :] - pdata[None, :, 0:3]) ** 2).sum(axis=2)
+        j = np.argmin(d2, axis=1)
+        c, n = pdata[j, 0:3], pdata[j, 3:6]
+        depth = np.einsum("ij,ij->i", p_in - c, n)
+        pts = pts.copy()
+        pts[inside] = p_in + (self.core_radius - depth)[:, None] * n
+        return pts.reshape(lines.shape)
+
     # ------------------------------------------------------------------ the step
     def solve(self, inp: StepInput, previous: WakeState | None = None) -> HydroResult:
         """Advance from ``previous`` (None: impulsive start, no wake) to ``inp.t``.
@@ -372,6 +403,8 @@ class PanelSolver:
                 # vortex it carries (the vorticity shed during the step) sits inside the
                 # interval it represents rather than at its far end (K&P §13.12)
                 moved[0] -= (1.0 - self.shed_fraction) * previous.line_velocity[0] * dt
+                if self.free_wake:
+                    moved = self._keep_outside(moved, corners, pdata)
                 lines = np.concatenate([te_line, moved])[: self.wake_max_rows + 1]
                 keep = lines.shape[0] - 2  # old rows kept behind the new one
                 mu_old = previous.mu[:keep]
@@ -393,8 +426,15 @@ class PanelSolver:
             A[:, mesh.te_lower] -= d_new
             if mu_old.shape[0]:
                 phi_w = np.empty(centers.shape[0])
+                cores = np.full(mu_old.size, self.smoothing)
                 K.doublet_potential(
-                    wc[n_te:], wpd[n_te:], mu_old.ravel(), centers, self.far_field_ratio, phi_w
+                    wc[n_te:],
+                    wpd[n_te:],
+                    mu_old.ravel(),
+                    cores,
+                    centers,
+                    self.far_field_ratio,
+                    phi_w,
                 )
                 rhs -= phi_w
         with _BLAS.limit(limits=1, user_api="blas"):
@@ -403,6 +443,16 @@ class PanelSolver:
         if not np.isfinite(mu).all():
             bad = int(np.argmax(~np.isfinite(mu)))
             raise HydroError(f"non-finite doublet strengths at t = {inp.t} (panel {bad})")
+        # a diverged (finite but absurd) solution: |mu| scales as |V| L; allow 20x that
+        size = float(np.ptp(inp.vertices, axis=0).max())
+        v_scale = float(np.abs(vpanel - self.free_stream).max())
+        w_scale = float(np.abs(mu_old).max()) if has_wake and mu_old.size else 0.0
+        bound = 20.0 * (v_scale * size + w_scale) + 1e-12
+        if float(np.abs(mu).max()) > bound:
+            raise HydroError(
+                f"doublet strengths diverged at t = {inp.t}: max |mu| = "
+                f"{float(np.abs(mu).max()):.3g} m^2/s > 20 (|V| L + max|mu_wake|) = {bound:.3g}"
+            )
 
         # --- surface velocity and pressure
         grad = np.empty_like(centers)

@@ -1,0 +1,258 @@
+"""Panel-method cost: step time vs N and N_w, numba vs NumPy, long-run cost, wake bound.
+
+Protocol: every kernel is compiled (or loaded from numba's disk cache) on a tiny case
+before anything is timed; the cold compile is measured on its own in a child process with
+an empty ``NUMBA_CACHE_DIR``. Each timing is the median over repeated steps; the machine
+is shared by several jobs, so repeated runs vary (REFERENCE §6 saw up to 1.6x).
+
+* step time vs body panels N: rectangular wings of growing lattice, full influence rebuild
+  every step (as for a deforming body), 20 prescribed wake rows; exponent fitted on log-log;
+* step time vs wake panels N_w: the default fish, free wake, wake_max_rows varied;
+* numba vs the NumPy reference (:mod:`fishtail_twin.core.hydro.reference`);
+* the default fish at 50 steps per tail-beat cycle: step cost in cycle 3 and cycle 20
+  (target ratio <= 1.2, bounded by ``wake_max_rows``), 1 and 2 numba threads;
+* what the wake bound costs in accuracy: mean thrust and side-force amplitude in cycle 5
+  for wake_max_rows = 30, 60, 120, 250 (250 rows = 5 cycles, i.e. the whole wake).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+NAME = "hydro"
+
+_COLD = """
+import time, numpy as np
+t0 = time.perf_counter()
+from fishtail_twin.config import load_config
+from fishtail_twin.core.chain import Chain, ChainState
+from fishtail_twin.core.hydro.fish import FishHydro
+cfg = load_config(); chain = Chain(cfg.robot, cfg.chain); w = FishHydro(cfg.robot, cfg.hydro)
+z = np.zeros(4)
+for k in range(3):
+    w.step(chain.kinematics(ChainState(0.02 * k, z + 0.01 * k, z + 0.5, z, z, z)))
+print(time.perf_counter() - t0)
+"""
+
+
+def _cold_compile_s() -> float:
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        out = subprocess.run(
+            [sys.executable, "-c", _COLD], env=env, capture_output=True, text=True, check=True
+        )
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def _fish(robot, hydro, chain, steps_per_cycle=50, freq=1.0):
+    from fishtail_twin.core.chain import ChainState
+    from fishtail_twin.core.hydro.fish import FishHydro
+
+    amp = np.array([0.08, 0.12, 0.16, 0.2])
+    lag = np.arange(4) * 0.5
+    w = 2 * np.pi * freq
+    water = FishHydro(robot, hydro)
+
+    def step(k: int):
+        t = k / (steps_per_cycle * freq)
+        ph = w * t - lag
+        q, qd, qdd = amp * np.sin(ph), amp * w * np.cos(ph), -amp * w * w * np.sin(ph)
+        t0 = time.perf_counter()
+        loads = water.step(chain.kinematics(ChainState(t, q, qd, qdd, qdd, np.zeros(4))))
+        return time.perf_counter() - t0, loads
+
+    return water, step
+
+
+def _wing_step_ms(n_chord: int, n_span: int, rows: int = 20, repeats: int = 5) -> tuple[int, float]:
+    from fishtail_twin.core.hydro.geometry import rectangular_wing
+    from fishtail_twin.core.hydro.solver import PanelSolver, StepInput
+
+    mesh = rectangular_wing(1.0, 6.0, n_chord, n_span)
+    solver = PanelSolver(mesh, rho=1000.0, free_stream=(-1.0, 0, 0), free_wake=False)
+    wake, times = None, []
+    zero = np.zeros_like(mesh.vertices)
+    for k in range(rows + repeats):
+        vel = zero.copy()
+        vel[:, 1] = 0.1 * np.cos(0.3 * k)
+        t0 = time.perf_counter()
+        wake = solver.solve(StepInput(0.05 * k, mesh.vertices, vel), wake).wake
+        if k >= rows:
+            times.append(time.perf_counter() - t0)
+    return mesh.n_panels, 1e3 * float(np.median(times))
+
+
+def _fit(x, y) -> float:
+    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
+
+
+def _numpy_ratio() -> list[str]:
+    from fishtail_twin.core.hydro import _kernels as K
+    from fishtail_twin.core.hydro.geometry import rectangular_wing
+    from fishtail_twin.core.hydro.reference import (
+        influence_matrices_numpy,
+        segment_velocity_numpy,
+    )
+
+    mesh = rectangular_wing(1.0, 6.0, 10, 20)
+    c = mesh.corners()
+    pd = np.empty((c.shape[0], 8))
+    K.panel_data(c, pd)
+    pts = np.ascontiguousarray(pd[:, :3])
+    n = mesh.n_panels
+    s, d = np.empty((n, n)), np.empty((n, n))
+    groups = np.full(n, -1)
+
+    def best(fn, reps=5):
+        out = []
+        for _ in range(reps):
+            t0 = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - t0)
+        return min(out)
+
+    t_nb = best(lambda: K.influence_matrices(c, pd, pts, True, 5.0, groups, s, d))
+    t_np = best(lambda: influence_matrices_numpy(c, pd, pts, True, 5.0), reps=2)
+    rng = np.random.default_rng(0)
+    ends = rng.normal(size=(800, 2, 3))
+    gam, core = rng.normal(size=800), np.full(800, 0.01)
+    p = rng.normal(size=(400, 3))
+    v = np.empty_like(p)
+    t_nb2 = best(lambda: K.segment_velocity(ends, gam, core, p, v))
+    t_np2 = best(lambda: segment_velocity_numpy(ends, gam, core, p), reps=2)
+    return [
+        f"| influence matrices (source + doublet), N = {n} | {1e3 * t_nb:.2f} | "
+        f"{1e3 * t_np:.1f} | {t_np / t_nb:.0f}x |",
+        f"| vortex segments, 800 segments x 400 points | {1e3 * t_nb2:.2f} | "
+        f"{1e3 * t_np2:.1f} | {t_np2 / t_nb2:.0f}x |",
+    ]
+
+
+def run(quick: bool = False) -> str:
+    import numba
+
+    from fishtail_twin.config import load_config
+    from fishtail_twin.core.chain import Chain
+
+    cfg = load_config()
+    chain = Chain(cfg.robot, cfg.chain)
+    cold = _cold_compile_s()
+    t0 = time.perf_counter()
+    _wing_step_ms(3, 3, rows=2, repeats=1)
+    _fish(cfg.robot, cfg.hydro, chain)[1](0)
+    warm = time.perf_counter() - t0
+    threads0 = numba.get_num_threads()
+    lines = [
+        "### Panel method (fishtail_twin.core.hydro)",
+        "",
+        f"Cold numba compile + first 3 fish steps (empty cache, child process): {cold:.1f} s; "
+        f"warm start (disk cache) {warm:.2f} s. numba threads: {threads0}.",
+        "",
+        "**Step time vs body panels N** (wing lattices, full rebuild each step, 20 wake rows "
+        "prescribed):",
+        "",
+        "| N | ms/step |",
+        "|---|---|",
+    ]
+    lattices = (
+        [(4, 10), (6, 16), (8, 24), (12, 30)]
+        if quick
+        else [(4, 10), (6, 16), (8, 24), (12, 30), (16, 36)]
+    )
+    ns, ms = [], []
+    for nc, nsp in lattices:
+        n, t = _wing_step_ms(nc, nsp)
+        ns.append(n)
+        ms.append(t)
+        lines.append(f"| {n} | {t:.1f} |")
+    lines += ["", f"Fitted exponent: time ~ N^{_fit(ns, ms):.2f}.", ""]
+
+    # ---- N_w at the default fish
+    lines += [
+        "**Step time vs wake panels N_w** (default fish, free wake, 50 steps/cycle, median "
+        "of the steps after the wake is full):",
+        "",
+        "| wake_max_rows | N_w | ms/step |",
+        "|---|---|---|",
+    ]
+    nws, tws = [], []
+    for rows in [20, 60] if quick else [20, 40, 60, 120]:
+        hyd = dataclasses.replace(cfg.hydro, wake_max_rows=rows)
+        water, step = _fish(cfg.robot, hyd, chain)
+        times = [step(k)[0] for k in range(rows + 20)]
+        t_med = 1e3 * float(np.median(times[rows:]))
+        nw = water.wake.mu.size
+        nws.append(nw)
+        tws.append(t_med)
+        lines.append(f"| {rows} | {nw} | {t_med:.1f} |")
+    lines += [
+        "",
+        f"Fitted exponent: time ~ N_w^{_fit(nws, tws):.2f} (N = {water.n_panels} body panels).",
+        "",
+    ]
+
+    # ---- long run: cycle 20 vs cycle 3, threads
+    lines += [
+        "**Default fish, 50 steps per cycle** (hydro.yaml: "
+        f"{water.n_panels} panels, wake_max_rows = {cfg.hydro.wake_max_rows}, free wake):",
+        "",
+        "| numba threads | ms/step, cycle 3 | ms/step, cycle 20 | ratio | target |",
+        "|---|---|---|---|---|",
+    ]
+    cycles = 8 if quick else 20
+    for nthreads in sorted({1, threads0}):
+        numba.set_num_threads(nthreads)
+        _, step = _fish(cfg.robot, cfg.hydro, chain)
+        times = [step(k)[0] for k in range(cycles * 50)]
+        c3 = 1e3 * float(np.median(times[100:150]))
+        cl = 1e3 * float(np.median(times[(cycles - 1) * 50 :]))
+        lines.append(
+            f"| {nthreads} | {c3:.1f} | {cl:.1f} (cycle {cycles}) | {cl / c3:.2f} | "
+            "<= 10 ms, ratio <= 1.2 |"
+        )
+    numba.set_num_threads(threads0)
+
+    # ---- accuracy of the wake bound
+    lines += [
+        "",
+        "**What the wake bound costs** (default fish, cycle 5; 250 rows keep the whole wake):",
+        "",
+        "| wake_max_rows | mean thrust, N | side-force amplitude, N | vs 250 rows |",
+        "|---|---|---|---|",
+    ]
+    results = {}
+    for rows in [60, 250] if quick else [30, 60, 120, 250]:
+        hyd = dataclasses.replace(cfg.hydro, wake_max_rows=rows)
+        _, step = _fish(cfg.robot, hyd, chain)
+        loads = [step(k)[1] for k in range(5 * 50 + 1)]
+        last = loads[4 * 50 + 1 :]
+        thrust = float(np.mean([ld.force[0] for ld in last]))
+        side = float(np.ptp([ld.force[1] for ld in last]) / 2)
+        results[rows] = (thrust, side)
+    ref = results[250]
+    for rows, (thrust, side) in results.items():
+        lines.append(
+            f"| {rows} | {thrust:.4f} | {side:.4f} | thrust {100 * (thrust / ref[0] - 1):+.1f} %, "
+            f"side {100 * (side / ref[1] - 1):+.1f} % |"
+        )
+    # ---- numba vs numpy
+    lines += [
+        "",
+        "**numba kernels vs the NumPy reference** (same formulas, best of repeats):",
+        "",
+        "| kernel | numba, ms | NumPy, ms | speed-up |",
+        "|---|---|---|---|",
+        *_numpy_ratio(),
+        "",
+        "Motion: travelling wave q_i = A_i sin(2 pi t - 0.5 i), A = (0.08, 0.12, 0.16, 0.2) rad "
+        "(tip swing +-5.3 cm), 1 Hz, still water. The Ptera Software comparison is the "
+        "`ptera` suite.",
+    ]
+    return "\n".join(lines)
