@@ -29,11 +29,14 @@ import math
 import sys
 
 import rclpy
+from geometry_msgs.msg import WrenchStamped
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
 
 from fishtail_twin.config import load_config
 
@@ -62,18 +65,12 @@ class ThrustController(Node):
         self.pending = None
         self.finished = False
         qos = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
-        self.create_subscription(
-            type_of(topics.hydro_wrench.type), topics.hydro_wrench.name, self.on_wrench, qos
-        )
-        self.create_subscription(
-            type_of(topics.joint_states.type), topics.joint_states.name, self.on_joints, qos
-        )
-        self.create_timer(0.05, self.fetch_pump_parameters, clock=self.steady_clock())
-
-    def steady_clock(self):
-        from rclpy.clock import Clock, ClockType
-
-        return Clock(clock_type=ClockType.STEADY_TIME)
+        # Topic names from the twin's topics.yaml (/fishtail/hydro/wrench, /fishtail/joint_states).
+        self.create_subscription(WrenchStamped, topics.hydro_wrench.name, self.on_wrench, qos)
+        self.create_subscription(JointState, topics.joint_states.name, self.on_joints, qos)
+        # Poll (wall clock) until the pump's parameter services answer.
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.05, self.fetch_pump_parameters, clock=steady)
 
     def fetch_pump_parameters(self) -> None:
         if self.period is not None or self.pending is not None:
@@ -138,13 +135,6 @@ class ThrustController(Node):
         for r in future.result().results:
             if not r.successful:
                 self.get_logger().error(f"pump refused amplitude_pa: {r.reason}")
-
-
-def type_of(name: str):
-    import importlib
-
-    pkg, kind, cls = name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.{kind}"), cls)
 
 
 def main(argv=None) -> int:
