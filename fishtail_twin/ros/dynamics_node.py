@@ -19,7 +19,9 @@ sends it once the graph is up; a later one extends or shortens the run.
 
 ``time_mode`` (node parameter, ``lockstep`` default): ``realtime`` paces step 1 so that t_k is
 published no earlier than t_k after the start on the wall clock (steady clock); when the
-twin cannot keep up it logs the measured lag, at most once a second.
+twin cannot keep up it logs the measured lag, at most once a second. In both modes
+``/clock`` announces the step being computed, so it leads the last published state by one
+step (dt).
 """
 
 from __future__ import annotations
