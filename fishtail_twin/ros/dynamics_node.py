@@ -26,7 +26,6 @@ step (dt).
 
 from __future__ import annotations
 
-import sys
 import time
 from collections.abc import Sequence
 from typing import Any
@@ -158,12 +157,6 @@ class DynamicsNode(Node):
             self._pace()
         else:
             self._publish_state()
-
-    def destroy_node(self) -> None:
-        if self.timer.times:
-            # stderr, not the logger: rosout is gone once SIGINT has shut the context down
-            print(f"[{self.get_fully_qualified_name()}] {self.timer.line()}", file=sys.stderr)
-        super().destroy_node()
 
     def _pace(self) -> None:
         """Real time: publish state_k at wall time t_k after the start, or now if late."""

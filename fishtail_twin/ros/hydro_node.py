@@ -23,7 +23,6 @@ The model is chosen by ``model`` in ``hydro.yaml``: ``panel`` (the panel method)
 from __future__ import annotations
 
 import dataclasses
-import sys
 from collections.abc import Sequence
 from typing import Any
 
@@ -144,12 +143,6 @@ class HydroNode(Node):
         if ns - self._marker_ns >= self._marker_period_ns:
             self._marker_ns = ns
             self._publish_markers(ns, kin)
-
-    def destroy_node(self) -> None:
-        if self.steps:
-            # stderr, not the logger: rosout is gone once SIGINT has shut the context down
-            print(f"[{self.get_fully_qualified_name()}] {self.timer.line()}", file=sys.stderr)
-        super().destroy_node()
 
     def _publish_markers(self, ns: int, kin: LinkKinematics) -> None:
         segments = {"tail": tail_segments(kin)}

@@ -6,6 +6,7 @@ used because the multi-threaded one was ~10x slower in ping-pong here (REFERENCE
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable, Sequence
 
 import rclpy
@@ -37,6 +38,10 @@ def run_node(make: Callable[[], Node], args: Sequence[str] | None = None) -> int
             raise
     finally:
         if node is not None:
+            timer = getattr(node, "timer", None)  # physics timing, read by the launcher
+            if timer is not None and timer.times:
+                # stderr, not the logger: rosout is gone once SIGINT has shut rclpy down
+                print(f"[{node.get_fully_qualified_name()}] {timer.line()}", file=sys.stderr)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -1,9 +1,10 @@
 """Physics time inside the nodes, to split a launched step into physics and messaging.
 
 Each node times its core call (the water model in the hydro node, the structure step in
-the dynamics node) with a :class:`StepTimer` and logs one :meth:`StepTimer.line` when it
-shuts down; the launcher reads it back with :func:`parse_line` from the node's log (or
-from the node object in composed mode).
+the dynamics node) with a :class:`StepTimer` in its ``timer`` attribute; a node process
+prints one :meth:`StepTimer.line` on stderr when it shuts down
+(:func:`fishtail_twin.ros.spin.run_node`), and the launcher reads it back from the node's
+log with :func:`parse_line` (in composed mode, from the node object).
 """
 
 from __future__ import annotations
