@@ -121,6 +121,7 @@ class WakeState:
         mu_body: (Np,) body doublet strengths of the step (for dmu/dt).
         mu_body_prev: (Np,) those of the step before, or None (first steps).
         t_prev: time of that step, s (nan if none).
+        v_ref: largest surface speed through the water so far, m/s (divergence guard).
     """
 
     t: float
@@ -131,6 +132,7 @@ class WakeState:
     mu_body: np.ndarray
     mu_body_prev: np.ndarray | None = None
     t_prev: float = float("nan")
+    v_ref: float = 0.0
 
     @property
     def n_rows(self) -> int:
@@ -348,15 +350,21 @@ class PanelSolver:
         sheets cut through its collocation points and the solution blows up.
         """
         pts = np.ascontiguousarray(lines.reshape(-1, 3))
-        phi = np.empty(pts.shape[0])
+        # only points within a panel diameter of some centroid can be inside
+        d2 = ((pts[:, None, :] - pdata[None, :, 0:3]) ** 2).sum(axis=2)
+        near = (d2 < pdata[None, :, 7] ** 2).any(axis=1)
+        if not near.any():
+            return lines
+        cand = np.ascontiguousarray(pts[near])
+        phi = np.empty(cand.shape[0])
         ones = np.ones(pdata.shape[0])
-        K.doublet_potential(corners, pdata, ones, np.zeros_like(ones), pts, 1e30, phi)
-        inside = phi < -0.5
+        K.doublet_potential(corners, pdata, ones, np.zeros_like(ones), cand, 1e30, phi)
+        inside = np.zeros(pts.shape[0], dtype=bool)
+        inside[np.flatnonzero(near)[phi < -0.5]] = True
         if not inside.any():
             return lines
         p_in = pts[inside]
-        d2 = ((p_in[:, None, :] - pdata[None, :, 0:3]) ** 2).sum(axis=2)
-        j = np.argmin(d2, axis=1)
+        j = np.argmin(d2[inside], axis=1)
         c, n = pdata[j, 0:3], pdata[j, 3:6]
         depth = np.einsum("ij,ij->i", p_in - c, n)
         pts = pts.copy()
@@ -443,15 +451,17 @@ class PanelSolver:
         if not np.isfinite(mu).all():
             bad = int(np.argmax(~np.isfinite(mu)))
             raise HydroError(f"non-finite doublet strengths at t = {inp.t} (panel {bad})")
-        # a diverged (finite but absurd) solution: |mu| scales as |V| L; allow 20x that
+        # a diverged (finite but absurd) solution: |mu| scales as V L, with V the largest
+        # surface speed through the water so far; allow 50x that
         size = float(np.ptp(inp.vertices, axis=0).max())
-        v_scale = float(np.abs(vpanel - self.free_stream).max())
-        w_scale = float(np.abs(mu_old).max()) if has_wake and mu_old.size else 0.0
-        bound = 20.0 * (v_scale * size + w_scale) + 1e-12
+        v_ref = float(np.linalg.norm(vpanel - self.free_stream, axis=1).max())
+        if previous is not None:
+            v_ref = max(v_ref, previous.v_ref)
+        bound = 50.0 * v_ref * size + 1e-12
         if float(np.abs(mu).max()) > bound:
             raise HydroError(
                 f"doublet strengths diverged at t = {inp.t}: max |mu| = "
-                f"{float(np.abs(mu).max()):.3g} m^2/s > 20 (|V| L + max|mu_wake|) = {bound:.3g}"
+                f"{float(np.abs(mu).max()):.3g} m^2/s > 50 V L = {bound:.3g} m^2/s"
             )
 
         # --- surface velocity and pressure
@@ -485,7 +495,7 @@ class PanelSolver:
         if has_wake:
             mu_new = np.concatenate([(mu[mesh.te_upper] - mu[mesh.te_lower])[None], mu_old])
             age = np.concatenate([[0.0], age_old])
-            state = WakeState(inp.t, lines, mu_new, age, np.zeros_like(lines), mu, *hist)
+            state = WakeState(inp.t, lines, mu_new, age, np.zeros_like(lines), mu, *hist, v_ref)
             if self.free_wake:
                 vel = self.velocity(lines.reshape(-1, 3), corners, pdata, sigma, mu, state)
                 vel = vel.reshape(lines.shape)
@@ -493,10 +503,10 @@ class PanelSolver:
                 vel = np.broadcast_to(self.free_stream, lines.shape).copy()
             if not np.isfinite(vel).all():
                 raise HydroError(f"non-finite wake velocity at t = {inp.t}")
-            state = WakeState(inp.t, lines, mu_new, age, vel, mu, *hist)
+            state = WakeState(inp.t, lines, mu_new, age, vel, mu, *hist, v_ref)
         else:
             empty = np.zeros((0, 0, 3))
-            state = WakeState(inp.t, empty, np.zeros((0, 0)), np.zeros(0), empty, mu, *hist)
+            state = WakeState(inp.t, empty, np.zeros((0, 0)), np.zeros(0), empty, mu, *hist, v_ref)
         return HydroResult(
             t=inp.t,
             sigma=sigma,

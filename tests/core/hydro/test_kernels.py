@@ -207,3 +207,31 @@ def test_surface_gradient_of_a_linear_field_on_a_sphere():
     # first-order LS on a 24 x 48 mesh: error measured ~1e-2 of |grad| = 1
     err = np.linalg.norm(g - exact, axis=1)
     assert np.median(err) < 0.02
+
+
+def test_doublet_potential_sum_and_smoothing():
+    """doublet_potential = mu-weighted D-matrix row sums; a core smooths the jump."""
+    from fishtail_twin.core.hydro.geometry import rectangular_wing
+
+    m = rectangular_wing(1.0, 2.0, 4, 4)
+    c = m.corners()
+    pd = _pdata(c)
+    pts = POINTS
+    mu = np.linspace(-1.0, 2.0, m.n_panels)
+    src = np.empty((len(pts), m.n_panels))
+    dbl = np.empty_like(src)
+    K.influence_matrices(c, pd, pts, False, 5.0, np.full(m.n_panels, -1), src, dbl)
+    out = np.empty(len(pts))
+    K.doublet_potential(c, pd, mu, np.zeros(m.n_panels), pts, 5.0, out)
+    np.testing.assert_allclose(out, dbl @ mu, rtol=1e-12, atol=1e-15)
+    # across one panel: exact jump -mu (K&P Eq. 10.105); smoothed: continuous (-> 0 at z = 0)
+    one = QUAD[None].copy()
+    p1 = _pdata(one)
+    n, cen = p1[0, 3:6], p1[0, 0:3]
+    z = np.array([1e-9, -1e-9])
+    across = cen[None] + z[:, None] * n[None]
+    exact, smooth = np.empty(2), np.empty(2)
+    K.doublet_potential(one, p1, np.ones(1), np.zeros(1), across, 1e9, exact)
+    K.doublet_potential(one, p1, np.ones(1), np.full(1, 0.01), across, 1e9, smooth)
+    np.testing.assert_allclose(exact, [-0.5, 0.5], rtol=1e-6)
+    assert np.abs(smooth).max() < 1e-6

@@ -141,3 +141,14 @@ def test_bad_inputs_raise_hydro_error():
         s.solve(dataclasses.replace(good, vertices=flat))
     with pytest.raises(HydroError, match="non-zero free stream"):
         PanelSolver(m, rho=1.0).solve_steady(m.vertices, 10.0)
+
+
+def test_diverged_strengths_raise():
+    """A finite but absurd solution (here forced by a corrupt wake) raises, never returns."""
+    m = G.rectangular_wing(1.0, 3.0, 4, 4)
+    s = PanelSolver(m, rho=1.0, free_stream=(-1.0, 0, 0), free_wake=False)
+    res = s.solve(StepInput(0.0, m.vertices, np.zeros_like(m.vertices)))
+    res = s.solve(StepInput(0.1, m.vertices, np.zeros_like(m.vertices)), res.wake)
+    bad = dataclasses.replace(res.wake, mu=np.full_like(res.wake.mu, 1e6))
+    with pytest.raises(HydroError, match="diverged"):
+        s.solve(StepInput(0.2, m.vertices, np.zeros_like(m.vertices)), bad)
