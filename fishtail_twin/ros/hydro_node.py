@@ -42,7 +42,8 @@ __all__ = ["HydroNode", "tail_segments", "quad_edges", "main"]
 
 
 def tail_segments(kin: LinkKinematics) -> np.ndarray:
-    """Centre line of the tail bars and the fin at z = 0, (N + 1, 2, 3) segments, m."""
+    """Centre line of the tail at z = 0: joint i to joint i+1, the last to the fin tip;
+    (N, 2, 3) segments, m."""
     pts = np.vstack([kin.joint_xy, kin.tip_xy[None, :]])
     seg = np.zeros((pts.shape[0] - 1, 2, 3))
     seg[:, 0, :2] = pts[:-1]
