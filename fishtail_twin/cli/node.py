@@ -92,12 +92,36 @@ def run(args: argparse.Namespace) -> int:
         return int(module.main(node_arguments(args.name, cfg.directory, ros_args), cfg) or 0)
 
 
+def _float_parameters() -> set[str]:
+    """Names of every float-valued config parameter (an integer given for one is taken)."""
+    import dataclasses
+    import typing
+
+    from fishtail_twin.config import CONFIG_FILES
+
+    names: set[str] = set()
+
+    def walk(cls: type, prefix: str) -> None:
+        hints = typing.get_type_hints(cls)
+        for f in dataclasses.fields(cls):
+            tp = hints[f.name]
+            if dataclasses.is_dataclass(tp):
+                walk(tp, f"{prefix}{f.name}.")
+            elif tp is float:
+                names.add(prefix + f.name)
+
+    for _, _, cls in CONFIG_FILES.values():
+        walk(cls, "")
+    return names
+
+
 def _take_param_overrides(args: list[str]) -> tuple[list[str], dict]:
     """Pull ``-p/--param name:=value`` pairs out of ROS arguments (values parsed as YAML)."""
     from fishtail_twin.errors import InputError
 
     rest: list[str] = []
     overrides: dict = {}
+    float_names = _float_parameters()
     i = 0
     while i < len(args):
         if args[i] in ("-p", "--param") and i + 1 < len(args):
@@ -108,6 +132,8 @@ def _take_param_overrides(args: list[str]) -> tuple[list[str], dict]:
                 overrides[name] = yaml.safe_load(value)
             except yaml.YAMLError:
                 raise InputError(f"cannot parse the value of -p {args[i + 1]!r}") from None
+            if name in float_names and type(overrides[name]) is int:
+                overrides[name] = float(overrides[name])  # -p amplitude_pa:=200000
             i += 2
         else:
             rest.append(args[i])
