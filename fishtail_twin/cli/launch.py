@@ -95,6 +95,11 @@ def run(args: argparse.Namespace) -> int:
             f"(real-time factor {result.real_time_factor:.2f}, {result.steps} steps, "
             f"start-up {result.startup_s:.2f} s), mean thrust {thrust}"
         )
+        if result.messaging_share is not None:
+            print(
+                f"  physics {1e3 * result.physics_s_per_step:.2f} ms per step, "
+                f"messaging {result.messaging_share:.0%} of the step"
+            )
         for name, st in result.nodes.items():
             print(f"  {name:9s} pid {st.pid:<7d} {st.status} (exit {st.exit_code})")
     if result.interrupted:

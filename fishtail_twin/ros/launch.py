@@ -66,6 +66,11 @@ class LaunchResult:
     interrupted: bool = False
     #: real-time mode: largest lag of sim time behind the wall clock seen, s.
     max_lag_s: float = 0.0
+    #: mean water-model call + structure step, as the nodes timed them (first call
+    #: excluded), s per step; and 1 - that / (wall time per step): the share of the step
+    #: spent in messaging. None until the nodes have reported (after stop).
+    physics_s_per_step: float | None = None
+    messaging_share: float | None = None
     message: str = ""
     nodes: dict[str, NodeStatus] = field(default_factory=dict)
     #: raw CDR payloads per collected topic name (``collect=``), in arrival order.
@@ -578,6 +583,18 @@ class TwinLaunch:
             self._node.destroy_client(client)
 
     # ------------------------------------------------------------------ stop
+    def _physics_share(self) -> None:
+        r = self.result
+        per_step = 0.0
+        for name in ("hydro", "dynamics"):
+            st = r.nodes.get(name)
+            if st is None or not st.physics_calls or st.physics_calls < 2:
+                return
+            per_step += st.physics_rest_s / (st.physics_calls - 1)
+        r.physics_s_per_step = per_step
+        if r.steps and r.wall_time_s > 0:
+            r.messaging_share = 1.0 - per_step / (r.wall_time_s / r.steps)
+
     @staticmethod
     def _physics_from(st: NodeStatus, text: str) -> None:
         from fishtail_twin.ros.timing import parse_line
@@ -600,6 +617,7 @@ class TwinLaunch:
             node.destroy_node()
             self.result.nodes[name].status = "stopped"
         self._inproc = {}
+        self._physics_share()
         if self._node is not None:
             self._node.destroy_node()
             self._node = None

@@ -57,6 +57,11 @@ def test_launch_cli_json_and_bad_arguments(standin):
         assert key in out
     assert out["steps"] == 10 and out["sim_time_s"] == pytest.approx(0.2, rel=1e-12)
     assert set(out["nodes"]) == {"pump", "dynamics", "hydro"}
+    # The nodes reported their physics time (parsed from their logs): one call per step
+    # for the dynamics, one per state (t_0..t_10) for the water.
+    assert out["nodes"]["dynamics"]["physics_calls"] == 10
+    assert out["nodes"]["hydro"]["physics_calls"] == 11
+    assert 0 < out["physics_s_per_step"] and out["messaging_share"] < 1
     assert all(n["status"] == "stopped" and n["exit_code"] == 0 for n in out["nodes"].values())
     bad = subprocess.run([*cmd, "--duration", "-1"], capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "--duration" in bad.stderr and "Traceback" not in bad.stderr
