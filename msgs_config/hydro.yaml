@@ -13,7 +13,9 @@
     wake_max_rows: 60
     vortex_core_alpha: 1.25643
     vortex_core_a1: 1.0e-4
-    vortex_core_initial_radius_m: 0.002
+    # about 1/3 of a fin panel: with 2 mm the free wake of a +-8 cm tail beat diverged in
+    # cycle 12; with 4 or 6 mm it ran 20 cycles (mean thrust within 0.5 %; BENCHMARKS.md)
+    vortex_core_initial_radius_m: 0.004
     # the free wake of a tail beating in still water passes close to the thin fin; its
     # potential jump at the fin's collocation points is smoothed over this layer (0: none;
     # without it the default fish diverged in cycle 10, with 5 mm it ran 20 cycles stably,

@@ -452,16 +452,16 @@ class PanelSolver:
             bad = int(np.argmax(~np.isfinite(mu)))
             raise HydroError(f"non-finite doublet strengths at t = {inp.t} (panel {bad})")
         # a diverged (finite but absurd) solution: |mu| scales as V L, with V the largest
-        # surface speed through the water so far; allow 50x that
+        # surface speed through the water so far; allow 5x that (typical: |mu| < 0.1 V L)
         size = float(np.ptp(inp.vertices, axis=0).max())
         v_ref = float(np.linalg.norm(vpanel - self.free_stream, axis=1).max())
         if previous is not None:
             v_ref = max(v_ref, previous.v_ref)
-        bound = 50.0 * v_ref * size + 1e-12
+        bound = 5.0 * v_ref * size + 1e-12
         if float(np.abs(mu).max()) > bound:
             raise HydroError(
                 f"doublet strengths diverged at t = {inp.t}: max |mu| = "
-                f"{float(np.abs(mu).max()):.3g} m^2/s > 50 V L = {bound:.3g} m^2/s"
+                f"{float(np.abs(mu).max()):.3g} m^2/s > 5 V L = {bound:.3g} m^2/s"
             )
 
         # --- surface velocity and pressure
