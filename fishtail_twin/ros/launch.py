@@ -585,15 +585,17 @@ class TwinLaunch:
     # ------------------------------------------------------------------ stop
     def _physics_share(self) -> None:
         r = self.result
-        per_step = 0.0
+        per_step = first = 0.0
         for name in ("hydro", "dynamics"):
             st = r.nodes.get(name)
             if st is None or not st.physics_calls or st.physics_calls < 2:
                 return
             per_step += st.physics_rest_s / (st.physics_calls - 1)
+            first += st.physics_first_s
         r.physics_s_per_step = per_step
-        if r.steps and r.wall_time_s > 0:
-            r.messaging_share = 1.0 - per_step / (r.wall_time_s / r.steps)
+        wall = r.wall_time_s - first  # the first calls (numba cache load) are start-up
+        if r.steps and wall > 0:
+            r.messaging_share = 1.0 - per_step / (wall / r.steps)
 
     @staticmethod
     def _physics_from(st: NodeStatus, text: str) -> None:
