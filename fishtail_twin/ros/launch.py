@@ -68,7 +68,7 @@ class LaunchResult:
     max_lag_s: float = 0.0
     #: mean water-model call + structure step, as the nodes timed them (first call
     #: excluded), s per step; and 1 - that / (wall time per step): the share of the step
-    #: spent in messaging. None until the nodes have reported (after stop).
+    #: spent in messaging (lockstep only). None until the nodes have reported (after stop).
     physics_s_per_step: float | None = None
     messaging_share: float | None = None
     message: str = ""
@@ -594,7 +594,7 @@ class TwinLaunch:
             first += st.physics_first_s
         r.physics_s_per_step = per_step
         wall = r.wall_time_s - first  # the first calls (numba cache load) are start-up
-        if r.steps and wall > 0:
+        if r.steps and wall > 0 and self.mode == "lockstep":  # real time also waits
             r.messaging_share = 1.0 - per_step / (wall / r.steps)
 
     @staticmethod
