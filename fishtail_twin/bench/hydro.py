@@ -11,8 +11,11 @@ is shared by several jobs, so repeated runs vary (REFERENCE §6 saw up to 1.6x).
 * numba vs the NumPy reference (:mod:`fishtail_twin.core.hydro.reference`);
 * the default fish at 50 steps per tail-beat cycle: step cost in cycle 3 and cycle 20
   (target ratio <= 1.2, bounded by ``wake_max_rows``), 1 and 2 numba threads;
-* what the wake bound costs in accuracy: mean thrust and side-force amplitude in cycle 5
-  for wake_max_rows = 30, 60, 120, 250 (250 rows = 5 cycles, i.e. the whole wake).
+* what the wake bound costs in accuracy: mean thrust and side-force amplitude in cycle 2
+  for wake_max_rows = 15, 30, 60, 100 (100 rows = 2 cycles, i.e. the whole wake). Longer
+  free wakes of the tail beating in still water stay near the fin and, beyond about 1.5
+  cycles of wake, have diverged (the solver then raises HydroError): the bound is also
+  what keeps the free wake stable.
 """
 
 from __future__ import annotations
@@ -71,7 +74,9 @@ def _fish(robot, hydro, chain, steps_per_cycle=50, freq=1.0):
     return water, step
 
 
-def _wing_step_ms(n_chord: int, n_span: int, rows: int = 20, repeats: int = 5) -> tuple[int, float]:
+def _wing_step_ms(
+    n_chord: int, n_span: int, rows: int = 20, repeats: int = 15
+) -> tuple[int, float]:
     from fishtail_twin.core.hydro.geometry import rectangular_wing
     from fishtail_twin.core.hydro.solver import PanelSolver, StepInput
 
@@ -140,6 +145,7 @@ def run(quick: bool = False) -> str:
 
     from fishtail_twin.config import load_config
     from fishtail_twin.core.chain import Chain
+    from fishtail_twin.errors import HydroError
 
     cfg = load_config()
     chain = Chain(cfg.robot, cfg.chain)
@@ -148,12 +154,13 @@ def run(quick: bool = False) -> str:
     _wing_step_ms(3, 3, rows=2, repeats=1)
     _fish(cfg.robot, cfg.hydro, chain)[1](0)
     warm = time.perf_counter() - t0
-    threads0 = numba.get_num_threads()
+    threads0 = cfg.hydro.threads
     lines = [
         "### Panel method (fishtail_twin.core.hydro)",
         "",
         f"Cold numba compile + first 3 fish steps (empty cache, child process): {cold:.1f} s; "
-        f"warm start (disk cache) {warm:.2f} s. numba threads: {threads0}.",
+        f"warm start (disk cache) {warm:.2f} s. Threads (numba and BLAS): {threads0} "
+        f"(hydro.yaml) unless stated; NUMBA_NUM_THREADS = {numba.config.NUMBA_NUM_THREADS}.",
         "",
         "**Step time vs body panels N** (wing lattices, full rebuild each step, 20 wake rows "
         "prescribed):",
@@ -183,10 +190,14 @@ def run(quick: bool = False) -> str:
         "|---|---|---|",
     ]
     nws, tws = [], []
-    for rows in [20, 60] if quick else [20, 40, 60, 120]:
+    for rows in [15, 60] if quick else [15, 30, 45, 60, 90]:
         hyd = dataclasses.replace(cfg.hydro, wake_max_rows=rows)
         water, step = _fish(cfg.robot, hyd, chain)
-        times = [step(k)[0] for k in range(rows + 20)]
+        try:
+            times = [step(k)[0] for k in range(rows + 20)]
+        except HydroError as exc:
+            lines.append(f"| {rows} | - | diverged: {exc} |")
+            continue
         t_med = 1e3 * float(np.median(times[rows:]))
         nw = water.wake.mu.size
         nws.append(nw)
@@ -203,13 +214,13 @@ def run(quick: bool = False) -> str:
         "**Default fish, 50 steps per cycle** (hydro.yaml: "
         f"{water.n_panels} panels, wake_max_rows = {cfg.hydro.wake_max_rows}, free wake):",
         "",
-        "| numba threads | ms/step, cycle 3 | ms/step, cycle 20 | ratio | target |",
+        "| threads | ms/step, cycle 3 | ms/step, cycle 20 | ratio | target |",
         "|---|---|---|---|---|",
     ]
     cycles = 8 if quick else 20
-    for nthreads in sorted({1, threads0}):
-        numba.set_num_threads(nthreads)
-        _, step = _fish(cfg.robot, cfg.hydro, chain)
+    for nthreads in sorted({1, min(2, numba.config.NUMBA_NUM_THREADS)}):
+        hyd = dataclasses.replace(cfg.hydro, threads=nthreads)
+        _, step = _fish(cfg.robot, hyd, chain)
         times = [step(k)[0] for k in range(cycles * 50)]
         c3 = 1e3 * float(np.median(times[100:150]))
         cl = 1e3 * float(np.median(times[(cycles - 1) * 50 :]))
@@ -217,26 +228,30 @@ def run(quick: bool = False) -> str:
             f"| {nthreads} | {c3:.1f} | {cl:.1f} (cycle {cycles}) | {cl / c3:.2f} | "
             "<= 10 ms, ratio <= 1.2 |"
         )
-    numba.set_num_threads(threads0)
+    _fish(cfg.robot, cfg.hydro, chain)  # back to the configured threads
 
     # ---- accuracy of the wake bound
     lines += [
         "",
-        "**What the wake bound costs** (default fish, cycle 5; 250 rows keep the whole wake):",
+        "**What the wake bound costs** (default fish, cycle 2; 100 rows keep the whole wake):",
         "",
-        "| wake_max_rows | mean thrust, N | side-force amplitude, N | vs 250 rows |",
+        "| wake_max_rows | mean thrust, N | side-force amplitude, N | vs 100 rows |",
         "|---|---|---|---|",
     ]
     results = {}
-    for rows in [60, 250] if quick else [30, 60, 120, 250]:
+    for rows in [30, 100] if quick else [15, 30, 60, 100]:
         hyd = dataclasses.replace(cfg.hydro, wake_max_rows=rows)
         _, step = _fish(cfg.robot, hyd, chain)
-        loads = [step(k)[1] for k in range(5 * 50 + 1)]
-        last = loads[4 * 50 + 1 :]
+        try:
+            loads = [step(k)[1] for k in range(2 * 50 + 1)]
+        except HydroError as exc:
+            lines.append(f"| {rows} | diverged: {exc} | - | - |")
+            continue
+        last = loads[50 + 1 :]
         thrust = float(np.mean([ld.force[0] for ld in last]))
         side = float(np.ptp([ld.force[1] for ld in last]) / 2)
         results[rows] = (thrust, side)
-    ref = results[250]
+    ref = results.get(100, (float("nan"), float("nan")))
     for rows, (thrust, side) in results.items():
         lines.append(
             f"| {rows} | {thrust:.4f} | {side:.4f} | thrust {100 * (thrust / ref[0] - 1):+.1f} %, "
