@@ -1,45 +1,47 @@
 # Topic names, standard message types and QoS of the twin. Every node reads this file.
-# Lockstep handshake topics (pressure, clock, joint_states, joint_accelerations,
-# hydro_joint_torques, hydro_added_mass, run_until) are reliable + transient_local, so a
-# subscriber that matches late still gets the step in flight (no start-up race); volatile
-# subscribers stay compatible with them. See fishtail_twin/ros/dynamics_node.py.
+# Every topic the twin publishes is reliable + transient_local: a subscriber that matches
+# late still gets the last `depth` messages. For the lockstep handshake (pressure, clock,
+# joint_states, joint_accelerations, hydro_joint_torques, hydro_added_mass, run_until)
+# that removes the start-up race; for a recorder that matches a little after the start
+# (the twin runs ~50-500 steps per wall second) depth 50 keeps the first second of sim
+# time. Volatile subscribers stay compatible. See fishtail_twin/ros/dynamics_node.py.
 /**:
   ros__parameters:
     namespace: /fishtail
     markers_rate_hz: 2.0   # sim-time Hz; one panel+wake MarkerArray costs ~25 ms to convert in rclpy
     pressure:
       {name: /fishtail/pump/pressure, type: sensor_msgs/msg/FluidPressure,
-       reliability: reliable, durability: transient_local, depth: 10}
+       reliability: reliable, durability: transient_local, depth: 50}
     pressure_command:
       {name: /fishtail/pump/pressure_command, type: sensor_msgs/msg/FluidPressure,
        reliability: reliable, durability: volatile, depth: 10}
     joint_states:
       {name: /fishtail/joint_states, type: sensor_msgs/msg/JointState,
-       reliability: reliable, durability: transient_local, depth: 10}
+       reliability: reliable, durability: transient_local, depth: 50}
     link_poses:
       {name: /fishtail/link_poses, type: geometry_msgs/msg/PoseArray,
-       reliability: reliable, durability: volatile, depth: 10}
+       reliability: reliable, durability: transient_local, depth: 50}
     clock:
       {name: /clock, type: rosgraph_msgs/msg/Clock,
-       reliability: reliable, durability: transient_local, depth: 10}
+       reliability: reliable, durability: transient_local, depth: 50}
     hydro_wrench:
       {name: /fishtail/hydro/wrench, type: geometry_msgs/msg/WrenchStamped,
-       reliability: reliable, durability: volatile, depth: 10}
+       reliability: reliable, durability: transient_local, depth: 50}
     hydro_joint_torques:
       {name: /fishtail/hydro/joint_torques, type: sensor_msgs/msg/JointState,
-       reliability: reliable, durability: transient_local, depth: 10}
+       reliability: reliable, durability: transient_local, depth: 50}
     hydro_link_wrench:
       {name: /fishtail/hydro/link_wrenches, type: geometry_msgs/msg/WrenchStamped,
-       reliability: reliable, durability: volatile, depth: 10}
+       reliability: reliable, durability: transient_local, depth: 50}
     hydro_markers:
       {name: /fishtail/hydro/markers, type: visualization_msgs/msg/MarkerArray,
-       reliability: reliable, durability: volatile, depth: 2}
+       reliability: reliable, durability: transient_local, depth: 2}
     joint_accelerations:
       {name: /fishtail/dynamics/joint_accelerations, type: std_msgs/msg/Float64MultiArray,
-       reliability: reliable, durability: transient_local, depth: 10}
+       reliability: reliable, durability: transient_local, depth: 50}
     hydro_added_mass:
       {name: /fishtail/hydro/added_mass, type: std_msgs/msg/Float64MultiArray,
-       reliability: reliable, durability: transient_local, depth: 10}
+       reliability: reliable, durability: transient_local, depth: 50}
     run_until:
       {name: /fishtail/sim/run_until, type: std_msgs/msg/Float64,
        reliability: reliable, durability: transient_local, depth: 1}

@@ -141,7 +141,8 @@ class TwinLaunch:
         startup_timeout_s: deadline for the graph to come up.
         stall_timeout_s: a run that makes no sim-time progress this long fails.
         stop_timeout_s: time a node gets to exit on SIGINT before SIGKILL after another
-            node died (keeps the failure exit within 2 s).
+            node died; the twin's nodes, then the recorder, so at most twice this (keeps
+            the failure exit within 2 s).
         shutdown_timeout_s: the same for a normal stop (end of run, Ctrl-C).
         echo: print a dead node's last log lines on stderr.
     """
@@ -159,7 +160,7 @@ class TwinLaunch:
         log_dir: str | os.PathLike | None = None,
         startup_timeout_s: float = 30.0,
         stall_timeout_s: float = 30.0,
-        stop_timeout_s: float = 1.0,
+        stop_timeout_s: float = 0.7,
         shutdown_timeout_s: float = 5.0,
         echo: bool = True,
     ):
@@ -391,10 +392,8 @@ class TwinLaunch:
             if self._run_pub.get_subscription_count() < 1:
                 bad.append(t.run_until.name)
             bad += [s.topic_name for s in self._subs if s.get_publisher_count() < 1]
-            wrench = t.hydro_wrench.name
-            ours = sum(x.topic_name == wrench for x in self._subs)
-            if self.record is not None and self._node.count_subscribers(wrench) < ours + 1:
-                bad.append(f"{wrench} (recorder)")
+            if self.record is not None:
+                bad += [f"{name} (recorder)" for name in self._unrecorded()]
             if not bad:
                 return
             missing = f"topics {bad}"
@@ -407,6 +406,26 @@ class TwinLaunch:
         raise SimulationError(
             f"the twin's graph was not up after {self.startup_timeout_s:g} s: missing {missing}"
         )
+
+    def _unrecorded(self) -> list[str]:
+        """The twin's published topics that the recorder node does not subscribe to yet.
+
+        Sim time must not start before: volatile topics would lose their first messages,
+        and a short run could end before the recorder's next graph scan.
+        """
+        t = self.cfg.topics
+        names = [
+            s.name
+            for s in self._topic_specs()
+            if s.name not in (t.pressure_command.name, t.hydro_link_wrench.name)
+        ]
+        names += [f"{t.hydro_link_wrench.name}/link_{i + 1}" for i in range(self.cfg.robot.n_links)]
+        missing = []
+        for name in names:
+            infos = self._node.get_subscriptions_info_by_topic(name)
+            if not any(i.node_name == "recorder" for i in infos):
+                missing.append(name)
+        return missing
 
     # ------------------------------------------------------------------ run
     def run_until(
@@ -608,7 +627,8 @@ class TwinLaunch:
     def stop(self, timeout_s: float | None = None) -> LaunchResult:
         """Stop every node (SIGINT, then SIGKILL after ``timeout_s``, default
         ``shutdown_timeout_s``), shut rclpy down; idempotent."""
-        self._procs.stop(self.shutdown_timeout_s if timeout_s is None else timeout_s)
+        grace = self.shutdown_timeout_s if timeout_s is None else timeout_s
+        self._procs.stop(grace, last=("recorder",))
         for st in self.result.nodes.values():
             if st.log and st.physics_calls is None:
                 self._physics_from(st, "".join(log_tail(st.log, 50)))

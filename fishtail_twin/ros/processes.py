@@ -87,9 +87,22 @@ class NodeProcesses:
                 return name
         return None
 
-    def stop(self, grace_s: float) -> None:
-        """SIGINT every running node, SIGKILL those still running after ``grace_s``."""
-        for proc in self.procs.values():
+    def stop(self, grace_s: float, last: Sequence[str] = ()) -> None:
+        """SIGINT every running node, SIGKILL those still running after ``grace_s``.
+
+        The nodes in ``last`` (the recorder) are stopped only once the others have ended,
+        so that they still take the messages that were in flight at the stop.
+        """
+        first = [n for n in self.procs if n not in last]
+        killed = self._stop(first, grace_s)
+        killed |= self._stop([n for n in self.procs if n in last], grace_s)
+        if killed:
+            cleanup_fastdds_shm()
+
+    def _stop(self, names: list[str], grace_s: float) -> bool:
+        """Stop ``names``; True if one of them ended by a signal other than SIGINT."""
+        for name in names:
+            proc = self.procs[name]
             if proc.poll() is None:
                 try:
                     proc.send_signal(signal.SIGINT)
@@ -97,7 +110,8 @@ class NodeProcesses:
                     pass
         deadline = _now() + grace_s
         killed = False
-        for name, proc in self.procs.items():
+        for name in names:
+            proc = self.procs[name]
             st = self.status[name]
             try:
                 code = proc.wait(timeout=max(0.0, deadline - _now()))
@@ -109,8 +123,7 @@ class NodeProcesses:
                 st.status = "stopped"
             st.exit_code = code
             killed |= code is not None and code < 0 and code != -signal.SIGINT
-        if killed:
-            cleanup_fastdds_shm()
+        return killed
 
 
 class SignalLatch:
