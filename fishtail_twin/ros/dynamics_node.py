@@ -15,7 +15,10 @@ Lockstep handshake (one step in flight; every message stamped with sim time; top
    as the offline twin) and goes back to 1 with k + 1.
 
 Sim time starts when a ``run_until`` message (std_msgs/Float64, s) arrives: the launcher
-sends it once the graph is up; a later one extends or shortens the run.
+sends it once the graph is up; a later one extends or shortens the run. Without the
+launcher (nodes started by hand, e.g. on several machines), ``-p run_until_s:=60.0`` (or
+``inf``) starts it at once: the handshake topics are transient_local, so nodes that come
+up later still get the step in flight.
 
 ``time_mode`` (node parameter, ``lockstep`` default): ``realtime`` paces step 1 so that t_k is
 published no earlier than t_k after the start on the wall clock (steady clock); when the
@@ -26,6 +29,7 @@ step (dt).
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from typing import Any
@@ -95,11 +99,30 @@ class DynamicsNode(Node):
         topics.subscription(self, t.hydro_joint_torques, self._on_torques)
         topics.subscription(self, t.hydro_added_mass, self._on_added_mass)
         topics.subscription(self, t.run_until, self._on_run_until)
+        run_until_s = self.declare_parameter(
+            "run_until_s",
+            0.0,
+            ParameterDescriptor(
+                description="start at once and run to this sim time (s; inf: no end); "
+                "0: wait for the run_until topic (the launcher)",
+                read_only=True,
+            ),
+        ).value
+        if not run_until_s >= 0.0:
+            raise ConfigError(f"expected a time >= 0 s, got {run_until_s!r}", key="run_until_s")
+        if run_until_s > 0.0:
+            self._start(run_until_s)
 
     # ------------------------------------------------------------------ inputs
     def _on_run_until(self, msg: Any) -> None:
+        self._start(float(msg.data))
+
+    def _start(self, run_until_s: float) -> None:
+        """Set the run limit; the first call starts sim time (publishes state 0)."""
         first = self.run_until_ns is None
-        self.run_until_ns = convert.seconds_to_ns(float(msg.data))
+        self.run_until_ns = (
+            convert.seconds_to_ns(run_until_s) if math.isfinite(run_until_s) else 2**62
+        )
         if first:
             self._wall0 = time.monotonic()
             self._publish_state()

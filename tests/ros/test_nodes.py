@@ -240,3 +240,63 @@ def test_direct_mode_follows_pressure_command(standin_dir):
     # the pressure has settled on the held command to exp(-30) ~ 1e-13 of the jump.
     assert CFG.pump.lag_time_constant_s <= 0.02
     np.testing.assert_allclose(last.fluid_pressure, command_pa, rtol=1e-9)
+
+
+def test_nodes_started_by_hand_in_any_order(standin_dir, standin_run):
+    """Without the launcher: the dynamics node first (run_until_s), the others later; the
+    transient_local handshake topics hand them the step in flight. Same payloads."""
+    import os
+    import signal
+    import time
+
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+
+    from fishtail_twin.ros import topics
+
+    end_s = SHORT * DT_NS * 1e-9
+    node_cmd = [sys.executable, "-m", "fishtail_twin", "node", "--config", str(standin_dir)]
+    ctx = Context()
+    rclpy.init(context=ctx)
+    procs = []
+    try:
+        listener = rclpy.create_node("test_listener", context=ctx)
+        executor = SingleThreadedExecutor(context=ctx)
+        executor.add_node(listener)
+        got: dict[str, list[bytes]] = {T.joint_states.name: [], T.hydro_wrench.name: []}
+        for spec in (T.joint_states, T.hydro_wrench):
+            listener.create_subscription(
+                topics.message_class(spec),
+                spec.name,
+                got[spec.name].append,
+                topics.qos_profile(spec),
+                raw=True,
+            )
+        order = [("dynamics", ["-p", f"run_until_s:={end_s}"]), ("hydro", []), ("pump", [])]
+        for name, extra in order:
+            procs.append(
+                subprocess.Popen(
+                    [*node_cmd, name, "--ros-args", *extra],
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.DEVNULL,
+                )
+            )
+            deadline = time.monotonic() + 60
+            while name not in listener.get_node_names():  # this node is up before the next
+                assert time.monotonic() < deadline, f"{name} not discovered"
+                assert procs[-1].poll() is None, f"{name} exited"
+                executor.spin_once(timeout_sec=0.05)
+        deadline = time.monotonic() + 60
+        while len(got[T.hydro_wrench.name]) < SHORT + 1:
+            assert time.monotonic() < deadline, f"got {len(got[T.hydro_wrench.name])} wrenches"
+            executor.spin_once(timeout_sec=0.05)
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                os.kill(p.pid, signal.SIGINT)
+        for p in procs:
+            p.wait(timeout=30)
+        rclpy.try_shutdown(context=ctx)
+    for name in (T.joint_states.name, T.hydro_wrench.name):
+        assert got[name] == standin_run.messages[name], name
