@@ -254,6 +254,7 @@ def test_nodes_started_by_hand_in_any_order(standin_dir, standin_run):
     from rclpy.executors import SingleThreadedExecutor
 
     from fishtail_twin.ros import topics
+    from fishtail_twin.ros.env import ros_environment
 
     end_s = SHORT * DT_NS * 1e-9
     node_cmd = [sys.executable, "-m", "fishtail_twin", "node", "--config", str(standin_dir)]
@@ -280,6 +281,7 @@ def test_nodes_started_by_hand_in_any_order(standin_dir, standin_run):
                     [*node_cmd, name, "--ros-args", *extra],
                     stdout=subprocess.DEVNULL,
                     stderr=subprocess.DEVNULL,
+                    env=ros_environment(),  # with the fast-discovery profile
                 )
             )
             deadline = time.monotonic() + 60
