@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8" ?>
-<!-- Default Fast DDS participant profile of the twin's processes: announce a new participant
-     every 50 ms for its first 20 announcements (instead of 5 x 100 ms), so that a process that
-     joins a running graph (recorder, controller) is discovered in well under a second
+<!-- Default Fast DDS participant profile of the twin's processes: a new participant announces
+     itself every 50 ms for its first 20 announcements (instead of 5 x 100 ms), and every
+     participant re-announces every 0.25 s (instead of 3 s), so that a process joining a running
+     graph (recorder, controller) is discovered in well under a second instead of up to ~3 s
      (REFERENCE.md §5). ROS_AUTOMATIC_DISCOVERY_RANGE and ROS_DOMAIN_ID still apply. -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <participant profile_name="fishtail_fast_discovery" is_default_profile="true">
@@ -15,6 +16,10 @@
               <nanosec>50000000</nanosec>
             </period>
           </initialAnnouncements>
+          <leaseAnnouncement>
+            <sec>0</sec>
+            <nanosec>250000000</nanosec>
+          </leaseAnnouncement>
         </discovery_config>
       </builtin>
     </rtps>
