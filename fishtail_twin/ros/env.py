@@ -6,7 +6,8 @@ Defaults, each kept if the user already set it:
   several machines, export ``ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET`` (and, if multicast is
   blocked, ``ROS_STATIC_PEERS=host1;host2``) before ``fishtail-twin launch`` / ``node``.
 * ``FASTRTPS_DEFAULT_PROFILES_FILE`` (and the Fast DDS 3 name ``FASTDDS_...``): the
-  profile in this package with a faster initial announcement, for late joiners.
+  profile in this package (``fastdds_discovery.xml``: faster initial and periodic
+  announcements), so that a late joiner is discovered in ~0.1 s rather than up to ~3 s.
 """
 
 from __future__ import annotations
