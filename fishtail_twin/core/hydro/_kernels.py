@@ -57,6 +57,7 @@ __all__ = [
     "source_velocity",
     "doublet_velocity",
     "segment_velocity",
+    "nearest_panel",
     "surface_gradient",
 ]
 
@@ -390,7 +391,12 @@ def doublet_velocity(
 
 @njit(cache=True, parallel=True)
 def segment_velocity(
-    ends: np.ndarray, gamma: np.ndarray, core: np.ndarray, points: np.ndarray, out: np.ndarray
+    ends: np.ndarray,
+    gamma: np.ndarray,
+    core: np.ndarray,
+    points: np.ndarray,
+    far_ratio: float,
+    out: np.ndarray,
 ) -> None:
     """Velocity (M, 3), m/s, at points (M, 3) of straight vortex segments (K&P Eq. 10.115).
 
@@ -399,6 +405,9 @@ def segment_velocity(
         gamma: (S,) circulation along start -> end, m^2/s.
         core: (S,) Vatistas n = 2 core radius, m.
         points: (M, 3), m.
+        far_ratio: beyond far_ratio x segment length (and 3 cores) from its midpoint, the
+            segment is a vortex element, v = Gamma/(4 pi) r0 x r / |r|^3 (K&P Eq. 2.68,
+            Biot-Savart for a short element); use a huge value for exact everywhere.
         out: (M, 3) filled, m/s.
     """
     for i in prange(points.shape[0]):
@@ -413,6 +422,16 @@ def segment_velocity(
             if l0sq == 0.0:
                 continue
             r1x, r1y, r1z = px - ax, py - ay, pz - az
+            rc = core[e]
+            mx, my, mz = r1x - 0.5 * r0x, r1y - 0.5 * r0y, r1z - 0.5 * r0z
+            rm2 = mx * mx + my * my + mz * mz
+            if rm2 > far_ratio * far_ratio * l0sq and rm2 > 9.0 * rc * rc:
+                f = gamma[e] / (_FOUR_PI * rm2 * math.sqrt(rm2))
+                cx, cy, cz = _cross(r0x, r0y, r0z, mx, my, mz)
+                ux += f * cx
+                uy += f * cy
+                uz += f * cz
+                continue
             r2x, r2y, r2z = r1x - r0x, r1y - r0y, r1z - r0z
             l1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
             l2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
@@ -420,7 +439,6 @@ def segment_velocity(
                 continue
             cx, cy, cz = _cross(r1x, r1y, r1z, r2x, r2y, r2z)
             csq = cx * cx + cy * cy + cz * cz
-            rc = core[e]
             den = math.sqrt(csq * csq + (l0sq * rc * rc) ** 2)
             if den < 1e-30 * l0sq * l0sq:
                 continue
@@ -431,6 +449,28 @@ def segment_velocity(
             uy += f * cy
             uz += f * cz
         out[i, 0], out[i, 1], out[i, 2] = ux, uy, uz
+
+
+@njit(cache=True)
+def nearest_panel(pdata: np.ndarray, points: np.ndarray, nearest: np.ndarray) -> None:
+    """Index (M,) of the panel whose centroid is nearest to each point, or -1 if no
+    centroid is within that panel's diameter (the point is then surely outside the body).
+
+    Args:
+        pdata: (Np, 8) panel data.  points: (M, 3), m.  nearest: (M,) int64, filled.
+    """
+    for i in range(points.shape[0]):
+        best, arg, close = 1e300, -1, False
+        for j in range(pdata.shape[0]):
+            dx = points[i, 0] - pdata[j, 0]
+            dy = points[i, 1] - pdata[j, 1]
+            dz = points[i, 2] - pdata[j, 2]
+            d2 = dx * dx + dy * dy + dz * dz
+            if d2 < pdata[j, 7] * pdata[j, 7]:
+                close = True
+            if d2 < best:
+                best, arg = d2, j
+        nearest[i] = arg if close else -1
 
 
 @njit(cache=True)

@@ -48,7 +48,7 @@ from scipy.linalg import lu_factor, lu_solve
 from threadpoolctl import ThreadpoolController
 
 from fishtail_twin.core.hydro import _kernels as K
-from fishtail_twin.core.hydro.geometry import Mesh, check_vertices
+from fishtail_twin.core.hydro.geometry import Mesh, _edges, check_vertices
 from fishtail_twin.errors import HydroError
 
 #: BLAS runs single-threaded for our small dense solves (N ~ 300-1000): measured here,
@@ -293,6 +293,19 @@ class PanelSolver:
             else np.ascontiguousarray(rigid_groups, dtype=np.int64)
         )
         self._filled = False
+        # body doublets as unique vortex segments: edge (p, e) = corners[p, e] -> e + 1,
+        # circulation mu_p - mu_q (q: the panel on the other side, which runs it backward)
+        edges = [uses for uses in _edges(mesh.panels).values() if len(uses) == 2]
+        self._edge_p = np.array([u[0][0] for u in edges], dtype=np.int64)
+        self._edge_q = np.array([u[1][0] for u in edges], dtype=np.int64)
+        pv = mesh.panels
+        self._edge_e = np.array(
+            [
+                next(e for e in range(4) if pv[p, e] == a and pv[p, (e + 1) % 4] == b)
+                for (p, a, b), _ in edges
+            ],
+            dtype=np.int64,
+        )
 
     # ------------------------------------------------------------------ pieces
     def _geometry(self, vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -322,21 +335,29 @@ class PanelSolver:
         """Fluid velocity V_inf + grad phi at points (M, 3) off the body, m/s.
 
         Body sources and doublets use the initial core radius (points on the trailing edge
-        are then finite); wake rings use their grown cores.
+        are then finite); wake segments use their grown cores. Body doublets enter as
+        their unique edge segments (a doublet panel is a vortex ring, K&P §10.4.3), joined
+        with the wake's segments in one Biot-Savart sum: at the trailing edge the body's
+        edge (mu_u - mu_l) and the first wake line (-mu_w) then cancel exactly (Kutta).
         """
         pts = np.ascontiguousarray(points, dtype=float)
         out = np.empty_like(pts)
         tmp = np.empty_like(pts)
         K.source_velocity(corners, pdata, sigma, self.core_radius, pts, self.far_field_ratio, out)
-        core = np.full(mu.shape[0], self.core_radius)
-        K.doublet_velocity(corners, pdata, mu, core, pts, self.far_field_ratio, tmp)
-        out += tmp
+        e, p = self._edge_e, self._edge_p
+        ends = np.stack([corners[p, e], corners[p, (e + 1) % 4]], axis=1)
+        gamma = mu[p] - mu[self._edge_q]
+        cores = np.full(gamma.shape[0], self.core_radius)
         if wake is not None and wake.n_rows:
             lines = wake.lines if wake_lines is None else wake_lines
-            ends, gamma, cores = wake_segments(lines, wake.mu, self.core_radii(wake.mu, wake.age))
-            K.segment_velocity(ends, gamma, cores, pts, tmp)
-            out += tmp
-        out += self.free_stream
+            w_ends, w_gamma, w_cores = wake_segments(
+                lines, wake.mu, self.core_radii(wake.mu, wake.age)
+            )
+            ends = np.concatenate([ends, w_ends])
+            gamma = np.concatenate([gamma, w_gamma])
+            cores = np.concatenate([cores, w_cores])
+        K.segment_velocity(np.ascontiguousarray(ends), gamma, cores, pts, self.far_field_ratio, tmp)
+        out += tmp + self.free_stream
         return out
 
     def _keep_outside(self, lines: np.ndarray, corners: np.ndarray, pdata: np.ndarray):
@@ -351,8 +372,9 @@ class PanelSolver:
         """
         pts = np.ascontiguousarray(lines.reshape(-1, 3))
         # only points within a panel diameter of some centroid can be inside
-        d2 = ((pts[:, None, :] - pdata[None, :, 0:3]) ** 2).sum(axis=2)
-        near = (d2 < pdata[None, :, 7] ** 2).any(axis=1)
+        nearest = np.empty(pts.shape[0], dtype=np.int64)
+        K.nearest_panel(pdata, pts, nearest)
+        near = nearest >= 0
         if not near.any():
             return lines
         cand = np.ascontiguousarray(pts[near])
@@ -364,7 +386,7 @@ class PanelSolver:
         if not inside.any():
             return lines
         p_in = pts[inside]
-        j = np.argmin(d2[inside], axis=1)
+        j = nearest[inside]
         c, n = pdata[j, 0:3], pdata[j, 3:6]
         depth = np.einsum("ij,ij->i", p_in - c, n)
         pts = pts.copy()

@@ -173,7 +173,7 @@ def test_ring_equals_its_segments_and_numpy():
     K.doublet_velocity(corners, pd, mu, core, POINTS, 1e9, ring)
     ends = np.stack([QUAD, np.roll(QUAD, -1, axis=0)], axis=1)
     seg = np.empty_like(POINTS)
-    K.segment_velocity(ends, np.full(4, 0.7), np.full(4, 0.05), POINTS, seg)
+    K.segment_velocity(ends, np.full(4, 0.7), np.full(4, 0.05), POINTS, 1e30, seg)
     np.testing.assert_allclose(ring, seg, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(
         seg, segment_velocity_numpy(ends, np.full(4, 0.7), np.full(4, 0.05), POINTS), rtol=1e-12
@@ -185,9 +185,9 @@ def test_vortex_core_desingularizes():
     ends = np.array([[[0.0, 0, 0], [1.0, 0, 0]]])
     pts = np.array([[0.5, 0.0, 0.0], [0.5, 0.0, 10.0]])
     out = np.empty((2, 3))
-    K.segment_velocity(ends, np.ones(1), np.array([0.01]), pts, out)
+    K.segment_velocity(ends, np.ones(1), np.array([0.01]), pts, 1e30, out)
     bare = np.empty((2, 3))
-    K.segment_velocity(ends, np.ones(1), np.zeros(1), pts, bare)
+    K.segment_velocity(ends, np.ones(1), np.zeros(1), pts, 1e30, bare)
     assert np.all(np.isfinite(out)) and np.allclose(out[0], 0.0)
     # far away: Vatistas factor h^2/sqrt(rc^4 + h^4) = 1 - 5e-13 at h = 10, rc = 0.01
     np.testing.assert_allclose(out[1], bare[1], rtol=1e-9)
@@ -235,3 +235,16 @@ def test_doublet_potential_sum_and_smoothing():
     K.doublet_potential(one, p1, np.ones(1), np.full(1, 0.01), across, 1e9, smooth)
     np.testing.assert_allclose(exact, [-0.5, 0.5], rtol=1e-6)
     assert np.abs(smooth).max() < 1e-6
+
+
+def test_segment_far_field():
+    """Vortex-element approximation beyond far_ratio lengths: < 1 % at 5 lengths."""
+    ends = np.array([[[0.0, 0, 0], [0.1, 0.02, 0]]])
+    direction = np.array([0.2, 0.5, 0.84]) / np.linalg.norm([0.2, 0.5, 0.84])
+    for dist in (0.51, 1.0):
+        p = (np.array([0.05, 0.01, 0.0]) + dist * direction)[None]
+        exact, approx = np.empty((1, 3)), np.empty((1, 3))
+        K.segment_velocity(ends, np.ones(1), np.zeros(1), p, 1e30, exact)
+        K.segment_velocity(ends, np.ones(1), np.zeros(1), p, 5.0, approx)
+        assert not np.array_equal(exact, approx)  # the approximation was used
+        np.testing.assert_allclose(approx, exact, rtol=1e-2)
