@@ -130,3 +130,19 @@ def test_bad_kinematics(cfg, chain):
     water.step(kin)
     with pytest.raises(HydroError, match="time must increase"):
         water.step(kinematics(chain, -0.1))
+
+
+def test_towed_fish(cfg, chain):
+    """U = 0.2 m/s: a straight fish feels no force (d'Alembert); a beating one thrusts."""
+    towed = dataclasses.replace(cfg.hydro, free_stream_speed_m_s=0.2)
+    still = FishHydro(cfg.robot, towed)
+    zero = np.zeros(4)
+    for k in range(30):
+        loads = still.step(chain.kinematics(ChainState(k / 50, zero, zero, zero, zero, zero)))
+    # scale: q A_frontal = 0.5 rho U^2 (pi/4 0.07 0.10) = 0.11 N; measured 4e-5 N
+    assert abs(loads.force[0]) < 1e-3 and abs(loads.force[1]) < 1e-6
+    # the wake is carried downstream (-x) at about U from the trailing edge (x = -0.17 m)
+    assert still.wake.lines[..., 0].min() < -0.17 - 0.9 * 0.2 * 29 / 50
+    beating = FishHydro(cfg.robot, towed)
+    thrust = [beating.step(kinematics(chain, k / 50)).force[0] for k in range(101)]
+    assert np.mean(thrust[51:]) > 0  # measured 0.065 N (0.080 N in still water)
