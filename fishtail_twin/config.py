@@ -238,7 +238,9 @@ class HydroConfig:
     body_panels_around: int = _f("1", ">=1", "panels around each cross-section (body, tail)")
     tail_panels_per_link: int = _f("1", ">=1", "tail panels along each bar")
     fin_panels_chordwise: int = _f("1", ">=1")
-    fin_panels_spanwise: int = _f("1", ">=1")
+    fin_panels_spanwise: int = _f(
+        "1", ">=1", "per fin side; must be body_panels_around / 2 (one lofted surface)"
+    )
     far_field_ratio: float = _f("1", ">0", "point approximations beyond this x panel size")
     free_wake: bool = _f("", None, "wake vertices convect with the local velocity")
     wake_max_rows: int = _f("1", ">=1", "rows kept; older rows are dropped (cost bound)")
