@@ -75,6 +75,7 @@ def run(quick: bool = False) -> str:
     domain = 1 + os.getpid() % 100
     rows = []
     failed: list[str] = []
+    bare_rows: list[str] = []
     with tempfile.TemporaryDirectory(prefix="fishtail_bench_ros_") as tmp:
         work = Path(tmp)
         for model in ("panel", "standin"):
@@ -87,10 +88,15 @@ def run(quick: bool = False) -> str:
                     config, duration, record=work / f"bag_{model}", domain_id=domain
                 )
                 composed = _launched(config, duration, composed=True, domain_id=domain)
+                bare = _launched(config, duration, domain_id=domain)  # no recorder
             except (FishtailError, RuntimeError) as exc:
                 failed.append(f"- {model}: not measured, the run failed: {exc}")
                 continue
             rows.append((model, dt, off, launched, composed))
+            bare_rows.append(
+                f"- {model}: 3 node processes without the recorder: {bare[0] * 1e3:.2f} ms/step, "
+                f"RTF {bare[1]:.2f}, messaging {1 - bare[2] / bare[0]:.0%}"
+            )
     lines = [
         f"Lockstep, default config, {duration:g} s of sim time after a 0.2 s warm-up "
         f"(dt = {load_config().chain.dt_s:g} s). RTF = sim time / wall time. Physics = the "
@@ -108,6 +114,7 @@ def run(quick: bool = False) -> str:
             f"{p_phys * 1e3:.2f} | {1 - p_phys / p_step:.0%} | {c_step * 1e3:.2f} | "
             f"{c_rtf:.2f} | {c_phys * 1e3:.2f} | {1 - c_phys / c_step:.0%} |"
         )
+    lines += ["", *bare_rows] if bare_rows else []
     for model, _, _, (p_step, p_rtf, p_phys), _ in rows:
         if model == "panel":
             share = 1 - p_phys / p_step
