@@ -178,7 +178,8 @@ class Twin:
         water: hydro model (e.g. the panel method ``FishHydro``); None runs the pump and
             chain alone.
         coupling: one of :data:`COUPLINGS`.
-        strong_tol: relative tolerance on qdd of the ``"strong"`` sub-iterations.
+        strong_tol: relative tolerance on Q_rest of the ``"strong"`` sub-iterations (at
+            1e-8 they stall with the panel method).
         max_subiterations: cap on the ``"strong"`` sub-iterations per step.
     """
 
@@ -187,7 +188,7 @@ class Twin:
         cfg: TwinConfig,
         water: HydroModel | None = None,
         coupling: str = "added_mass",
-        strong_tol: float = 1e-8,
+        strong_tol: float = 1e-6,
         max_subiterations: int = 50,
     ):
         if coupling not in COUPLINGS:
@@ -279,7 +280,8 @@ class Twin:
             r_prev = r
         raise SimulationError(
             f"strong coupling did not converge in {self.max_subiterations} sub-iterations "
-            f"at t = {chain0.t + self.dt:.6f} s"
+            f"at t = {chain0.t + self.dt:.6f} s (relative residual "
+            f"{float(np.max(np.abs(r))) / scale:.2e} > {self.strong_tol:.0e})"
         )
 
     def run(
