@@ -27,13 +27,17 @@ _MESH_COUNTS = (
 
 
 def scale_mesh(cfg: TwinConfig, factor: float) -> TwinConfig:
-    """Every panel count of hydro.yaml times ``factor`` (rounded, at least 1; 'around' even)."""
+    """Every panel count of hydro.yaml times ``factor`` (rounded, at least 1).
+
+    The fin is lofted from the body rings, so ``body_panels_around`` stays even and
+    ``fin_panels_spanwise`` stays half of it.
+    """
     changes = {}
     for name in _MESH_COUNTS:
-        n = max(1, round(getattr(cfg.hydro, name) * factor))
-        if name == "body_panels_around":
-            n += n % 2  # keep the sections symmetric about the x-z plane
-        changes[name] = n
+        changes[name] = max(1, round(getattr(cfg.hydro, name) * factor))
+    around = max(4, 2 * round(cfg.hydro.body_panels_around * factor / 2))
+    changes["body_panels_around"] = around
+    changes["fin_panels_spanwise"] = around // 2
     return dataclasses.replace(cfg, hydro=dataclasses.replace(cfg.hydro, **changes))
 
 
