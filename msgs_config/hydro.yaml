@@ -10,7 +10,9 @@
     fin_panels_spanwise: 6
     far_field_ratio: 5.0
     free_wake: true
-    wake_max_rows: 60
+    # 30 rows = 0.6 beat cycles at dt = 0.02 s: step cost 10 ms vs 18 ms at 60 rows; cycle-2
+    # mean thrust +0.9 %, side-force amplitude -6.6 % vs the whole wake (BENCHMARKS.md)
+    wake_max_rows: 30
     vortex_core_alpha: 1.25643
     vortex_core_a1: 1.0e-4
     # about 1/3 of a fin panel: with 2 mm the free wake of a +-8 cm tail beat diverged in

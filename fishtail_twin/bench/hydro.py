@@ -54,14 +54,14 @@ def _cold_compile_s() -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def _fish(robot, hydro, chain, steps_per_cycle=50, freq=1.0):
+def _fish(robot, hydro, chain, steps_per_cycle=50, freq=1.0, density="default"):
     from fishtail_twin.core.chain import ChainState
     from fishtail_twin.core.hydro.fish import FishHydro
 
     amp = np.array([0.08, 0.12, 0.16, 0.2])
     lag = np.arange(4) * 0.5
     w = 2 * np.pi * freq
-    water = FishHydro(robot, hydro)
+    water = FishHydro(robot, hydro, density)
 
     def step(k: int):
         t = k / (steps_per_cycle * freq)
@@ -257,6 +257,34 @@ def run(quick: bool = False) -> str:
             f"| {rows} | {thrust:.4f} | {side:.4f} | thrust {100 * (thrust / ref[0] - 1):+.1f} %, "
             f"side {100 * (side / ref[1] - 1):+.1f} % |"
         )
+    # ---- mesh convergence
+    lines += [
+        "",
+        "**Mesh convergence** (default vs fine fish, cycle 2, wake_max_rows as configured):",
+        "",
+        "| mesh | panels | mean thrust, N | side-force amplitude, N | ms/step |",
+        "|---|---|---|---|---|",
+    ]
+    conv = {}
+    for density in ("default", "fine"):
+        water, step = _fish(cfg.robot, cfg.hydro, chain, density=density)
+        out = [step(k) for k in range(2 * 50 + 1)]
+        last = [ld for _, ld in out[51:]]
+        conv[density] = (
+            float(np.mean([ld.force[0] for ld in last])),
+            float(np.ptp([ld.force[1] for ld in last]) / 2),
+        )
+        ms = 1e3 * float(np.median([t for t, _ in out[51:]]))
+        lines.append(
+            f"| {density} | {water.n_panels} | {conv[density][0]:.4f} | {conv[density][1]:.4f} "
+            f"| {ms:.1f} |"
+        )
+    d, f = conv["default"], conv["fine"]
+    lines += [
+        "",
+        f"Default vs fine: thrust {100 * (d[0] / f[0] - 1):+.1f} %, side-force amplitude "
+        f"{100 * (d[1] / f[1] - 1):+.1f} %.",
+    ]
     # ---- numba vs numpy
     lines += [
         "",
