@@ -214,7 +214,8 @@ def run(quick: bool = False) -> str:
         "**Default fish, 50 steps per cycle** (hydro.yaml: "
         f"{water.n_panels} panels, wake_max_rows = {cfg.hydro.wake_max_rows}, free wake):",
         "",
-        "| threads | ms/step, cycle 3 | ms/step, cycle 20 | ratio | target |",
+        "| threads | ms/step, cycle 3: median (min) | cycle 20: median (min) | ratio of medians "
+        "(of minima) | target |",
         "|---|---|---|---|---|",
     ]
     cycles = 8 if quick else 20
@@ -222,16 +223,21 @@ def run(quick: bool = False) -> str:
         hyd = dataclasses.replace(cfg.hydro, threads=nthreads)
         _, step = _fish(cfg.robot, hyd, chain)
         times = [step(k)[0] for k in range(cycles * 50)]
-        c3 = 1e3 * float(np.median(times[100:150]))
-        cl = 1e3 * float(np.median(times[(cycles - 1) * 50 :]))
+        a, b = np.array(times[100:150]), np.array(times[(cycles - 1) * 50 :])
+        c3, cl = 1e3 * float(np.median(a)), 1e3 * float(np.median(b))
+        m3, ml = 1e3 * float(a.min()), 1e3 * float(b.min())
         lines.append(
-            f"| {nthreads} | {c3:.1f} | {cl:.1f} (cycle {cycles}) | {cl / c3:.2f} | "
-            "<= 10 ms, ratio <= 1.2 |"
+            f"| {nthreads} | {c3:.1f} ({m3:.1f}) | {cl:.1f} ({ml:.1f}), cycle {cycles} | "
+            f"{cl / c3:.2f} ({ml / m3:.2f}) | <= 10 ms, ratio <= 1.2 |"
         )
     _fish(cfg.robot, cfg.hydro, chain)  # back to the configured threads
 
     # ---- accuracy of the wake bound
     lines += [
+        "",
+        "The work per step is constant once the wake is full (wake_max_rows steps), so "
+        "differences between cycles are the shared machine's load; the minima are the "
+        "least disturbed steps.",
         "",
         "**What the wake bound costs** (default fish, cycle 2; 100 rows keep the whole wake):",
         "",
