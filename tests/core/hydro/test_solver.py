@@ -16,7 +16,7 @@ from fishtail_twin.errors import HydroError
 
 def test_sphere_cp_and_added_mass():
     (r,) = V.sphere_case(n_axial=20)  # 800 panels
-    # Lamb §92: Cp = 1 - 9/4 sin^2 theta; measured max |error| 0.0078 at 800 panels
+    # Lamb §92: Cp = 1 - 9/4 sin^2 theta; measured max |error| 0.0049 at 800 panels
     assert r["cp_max_abs_error"] < 0.01
     # added mass = rho V / 2 (Lamb §92); measured -0.64 % at 800 panels
     np.testing.assert_allclose(r["computed"], 0.5, rtol=0.01)
@@ -41,7 +41,8 @@ def test_spheroid_lateral_added_mass():
 def test_wing_lift_slope_vs_helmbold(aspect):
     (r,) = V.wing_case(aspect_ratio=aspect, n_chord=16, n_span=20)
     # Helmbold 3.88 (A = 4) and 4.91 (A = 8) per rad (REFERENCE §4); a thick (12 %) section
-    # lifts a few % more in potential flow. Measured: pressure +1.8 %, Kutta-Joukowski -0.7 %
+    # lifts a few % more in potential flow. Measured: pressure +0.3 % / +0.7 %,
+    # Kutta-Joukowski -0.8 % / -0.5 % (A = 4 / 8)
     np.testing.assert_allclose(r["computed"], r["reference"], rtol=0.03)
     np.testing.assert_allclose(r["kutta_joukowski_slope"], r["reference"], rtol=0.03)
 
