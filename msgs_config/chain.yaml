@@ -3,8 +3,9 @@
 #   stiffness: beam theory k_i = E h t_i^3 / (12 L_i), t_i = mid-bar thickness of the taper;
 #   damping: structural only, stiffness-proportional, 5 % of critical in the first mode in air;
 #   torque: chamber end-wall force x lever arm, c_i = e h t_i^2 / 8 with effectiveness
-#   e = 0.0198, sized for a +-2.5 cm fin-tip swing at 300 kPa, 1 Hz in water under the
-#   PROVISIONAL strip-theory water model (until the panel method replaces it).
+#   e = 0.0260, sized for a +-2.5 cm fin-tip swing at 300 kPa, 1 Hz in water: first with a
+#   strip-theory water model (e = 0.0198), then rescaled x 1.3148 so that the coupled
+#   panel-method twin meets it (fishtail_twin/core/sizing.py).
 # `fishtail-twin calibrate` replaces stiffness and torque from FE tables.
 /fishtail/dynamics:
   ros__parameters:
@@ -12,7 +13,7 @@
     stiffness_nm_per_rad: [1.288, 0.7576, 0.3974, 0.1744]
     damping_nms_per_rad: [0.004433, 0.002607, 0.001367, 0.0006002]
     torque_poly_order: 1
-    torque_poly_coeffs: [6.615e-08, 4.644e-08, 3.020e-08, 1.744e-08]
+    torque_poly_coeffs: [8.698e-08, 6.106e-08, 3.971e-08, 2.293e-08]
     dt_s: 0.02
     integrator: generalized_alpha
     rho_infinity: 0.8

@@ -23,6 +23,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--derive", action="store_true", help="also derive the default chain parameters"
     )
+    parser.add_argument(
+        "--panel",
+        action="store_true",
+        help="also the in-water frequencies with the panel method's added mass at rest",
+    )
     parser.add_argument("--json", action="store_true", help="print as JSON")
     add_config_argument(parser)
 
@@ -37,6 +42,15 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--frequency: expected a finite value > 0 Hz, got {args.frequency}")
     cfg = load_config(args.config)
     out = report(cfg.robot, cfg.chain, args.pressure, args.frequency)
+    if args.panel:
+        from fishtail_twin.core.chain import Chain
+        from fishtail_twin.core.hydro.fish import FishHydro
+
+        chain = Chain(cfg.robot, cfg.chain)
+        loads = FishHydro(cfg.robot, cfg.hydro).step(chain.kinematics(chain.initial_state()))
+        out["natural_frequencies_water_panel_hz"] = chain.natural_frequencies(
+            loads.added_mass
+        ).tolist()
     if args.derive:
         derived, effectiveness = default_chain_config(cfg.robot, cfg.chain)
         out["derived_defaults"] = {
@@ -53,10 +67,12 @@ def run(args: argparse.Namespace) -> int:
         return ", ".join(f"{v:.3g}" for v in values) + " Hz"
 
     print(f"natural frequencies in air:   {hz(out['natural_frequencies_air_hz'])}")
-    print(f"natural frequencies in water: {hz(out['natural_frequencies_water_hz'])} (provisional)")
+    print(f"natural frequencies in water: {hz(out['natural_frequencies_water_hz'])} (strip theory)")
+    if args.panel:
+        print(f"  with the panel method:      {hz(out['natural_frequencies_water_panel_hz'])}")
     print(
         f"fin-tip amplitude at {args.pressure / 1e3:g} kPa, {args.frequency:g} Hz: "
-        f"water {100 * out['tip_amplitude_water_harmonic_m']:.3g} cm (linear), "
+        f"strip-theory water {100 * out['tip_amplitude_water_harmonic_m']:.3g} cm (linear), "
         f"{100 * out['tip_amplitude_water_simulated_m']:.3g} cm (time domain); "
         f"air {100 * out['tip_amplitude_air_harmonic_m']:.3g} cm"
     )

@@ -41,7 +41,12 @@ estimate the in-water frequencies here, never by the twin itself):
   the amplitude it produces; the time-domain check uses the quadratic drag, lagged a step.
 
 ``e`` is chosen so that the frequency-domain fin-tip amplitude at 300 kPa and 1 Hz in water
-is ``TARGET_TIP_AMPLITUDE_M`` = 2.5 cm (REFERENCE.md §2).
+is ``TARGET_TIP_AMPLITUDE_M`` = 2.5 cm (REFERENCE.md §2) under this strip model first. The
+3D panel method gives less added mass than the strip model (first wet mode 1.56 Hz against
+1.24 Hz, so less resonant gain at 1 Hz), and the coupled twin gave 1.871 cm with that torque; :func:`fishtail_twin.core.sizing.
+size_torque_in_water` rescaled it by ``PANEL_TORQUE_FACTOR`` = 1.3148 (three coupled runs,
+default mesh, 6 cycles: 18.71 -> 25.43 -> 25.00 mm), so the shipped effectiveness is
+e = 0.0198 x 1.3148 = 0.0260. ``default_chain_config`` applies that factor.
 """
 
 from __future__ import annotations
@@ -58,6 +63,7 @@ __all__ = [
     "ZETA_AIR",
     "DRAG_COEFF",
     "TARGET_TIP_AMPLITUDE_M",
+    "PANEL_TORQUE_FACTOR",
     "beam_stiffness",
     "chamber_torque_per_pressure",
     "rayleigh_damping",
@@ -76,6 +82,8 @@ __all__ = [
 ZETA_AIR = 0.05
 DRAG_COEFF = 2.0
 TARGET_TIP_AMPLITUDE_M = 0.025
+#: Torque scale that brings the coupled panel-method twin to the target (see module doc).
+PANEL_TORQUE_FACTOR = 1.3148
 _GAUSS_POINTS = 6
 
 
@@ -274,6 +282,8 @@ def size_effectiveness(
 def default_chain_config(robot: RobotConfig, chain_cfg: ChainConfig) -> tuple[ChainConfig, float]:
     """Derived defaults (stiffness, damping, linear torque) on top of ``chain_cfg``.
 
+    The torque is the strip-model sizing times ``PANEL_TORQUE_FACTOR`` (module doc).
+
     Returns:
         (the new ChainConfig, the effectiveness e used).
     """
@@ -281,7 +291,7 @@ def default_chain_config(robot: RobotConfig, chain_cfg: ChainConfig) -> tuple[Ch
     cfg = _with(chain_cfg, stiffness_nm_per_rad=tuple(float(v) for v in k))
     d = rayleigh_damping(Chain(robot, cfg))
     cfg = _with(cfg, damping_nms_per_rad=tuple(float(v) for v in d))
-    e = size_effectiveness(robot, cfg)
+    e = size_effectiveness(robot, cfg) * PANEL_TORQUE_FACTOR
     c = chamber_torque_per_pressure(robot, e)
     cfg = _with(cfg, torque_poly_order=1, torque_poly_coeffs=tuple(float(v) for v in c))
     return cfg, e

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -58,9 +59,12 @@ def test_strip_drag_dissipates(cfg):
 
 
 def test_time_domain_tip_amplitude_matches_linear_estimate(cfg):
-    """Default chain, 300 kPa, 1 Hz, provisional water: the describing-function estimate is
-    2.500 cm by construction; the time-domain run with quadratic drag gave 2.490 cm."""
-    chain = Chain(cfg.robot, cfg.chain)
+    """300 kPa, 1 Hz, provisional water, with the strip-sized torque (before the panel
+    factor): the describing-function estimate is 2.500 cm by construction; the time-domain
+    run with quadratic drag agrees within 2 %."""
+    coeffs = tuple(c / cd.PANEL_TORQUE_FACTOR for c in cfg.chain.torque_poly_coeffs)
+    strip_sized = dataclasses.replace(cfg.chain, torque_poly_coeffs=coeffs)
+    chain = Chain(cfg.robot, strip_sized)
     linear, _ = cd.harmonic_tip_amplitude(chain, 3e5, 1.0)
     np.testing.assert_allclose(linear, cd.TARGET_TIP_AMPLITUDE_M, rtol=1e-3)  # yaml rounding
     simulated = cd.simulated_tip_amplitude(chain, 3e5, 1.0)
