@@ -1,0 +1,51 @@
+"""The coupled twin's results (issue 4) with the panel method at the default robot:
+1 Hz, still water, 75-300 kPa, 6 cycles (2 start-up cycles dropped)."""
+
+import numpy as np
+import pytest
+
+from fishtail_twin.core.sweep import fit_parabola, run_sweep
+
+PRESSURES = (75e3, 150e3, 225e3, 300e3)
+
+
+@pytest.fixture(scope="module")
+def rows(cfg):
+    return run_sweep(cfg, PRESSURES, [1.0], jobs=1, cycles=6)
+
+
+def _dominant_frequency(t, x, skip_s=2.0):
+    sel = t > skip_s
+    x = x[sel] - np.mean(x[sel])
+    dt = t[1] - t[0]
+    spec = np.abs(np.fft.rfft(x * np.hanning(len(x))))
+    return np.fft.rfftfreq(len(x), dt)[int(np.argmax(spec))]
+
+
+def test_tip_amplitude_at_300_kpa_is_the_sized_2_5_cm(rows):
+    # chain.yaml's torque was sized on this very run to 25.00 mm (docs/chain_defaults.md);
+    # 3 % leaves room for changes of the panel solver since.
+    np.testing.assert_allclose(rows[-1]["tip_amplitude_m"], 0.025, rtol=0.03)
+
+
+def test_mean_thrust_at_300_kpa_in_the_papers_range(rows):
+    # issue 4 / REFERENCE §1: 0.01-0.03 N at 300 kPa for the default robot
+    assert 0.010 <= rows[-1]["mean_thrust_N"] <= 0.030, rows[-1]["mean_thrust_N"]
+
+
+def test_mean_thrust_grows_with_pressure_as_a_parabola(rows):
+    thrust = [r["mean_thrust_N"] for r in rows]
+    assert all(b > a for a, b in zip(thrust, thrust[1:], strict=False)), thrust
+    fit = fit_parabola(PRESSURES, thrust)
+    assert fit["r2"] > 0.98, fit  # issue 4
+
+
+def test_mean_side_force_is_below_5_percent_of_its_amplitude(rows):
+    for r in rows:
+        assert abs(r["mean_side_force_N"]) < 0.05 * r["side_force_amplitude_N"], r
+
+
+def test_side_force_at_pump_frequency_thrust_at_twice_it(rows):
+    a = rows[-1]["_record"]
+    assert _dominant_frequency(a["t"], a["side_force_n"]) == pytest.approx(1.0, abs=0.1)
+    assert _dominant_frequency(a["t"], a["thrust_n"]) == pytest.approx(2.0, abs=0.1)
