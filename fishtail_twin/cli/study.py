@@ -83,20 +83,22 @@ def write_study(out: Path, name: str, results: dict, cfg, cycles: float) -> tupl
         "means over whole cycles after the start-up cycles.",
         "",
     ]
-    for ax, rows in zip(axes[0], results.values(), strict=True):
+    for ax, (study, rows) in zip(axes[0], results.items(), strict=True):
         param = rows[0]["parameter"]
+        refinement = study in _GROUPS["convergence"]  # "change" only means something there
+        change_head, change_rule = (" change vs previous |", "---|") if refinement else ("", "")
         lines += [
             f"## {param}",
             "",
-            f"| {param} | mean thrust [mN] | change vs previous | thrust ampl. [mN] "
+            f"| {param} | mean thrust [mN] |{change_head} thrust ampl. [mN] "
             "| side-force ampl. [mN] | tip ampl. [mm] | real-time factor |",
-            "|---|---|---|---|---|---|---|",
+            f"|---|---|{change_rule}---|---|---|---|",
         ]
         for r in rows:
             ch = r["change_vs_previous"]
+            change = (" - |" if ch is None else f" {100 * ch:+.2f} % |") if refinement else ""
             lines.append(
-                f"| {r['value']:g} | {r['mean_thrust_N'] * 1e3:.3f} | "
-                f"{'-' if ch is None else f'{100 * ch:+.2f} %'} | "
+                f"| {r['value']:g} | {r['mean_thrust_N'] * 1e3:.3f} |{change} "
                 f"{r['thrust_amplitude_N'] * 1e3:.3f} | {r['side_force_amplitude_N'] * 1e3:.3f} | "
                 f"{r['tip_amplitude_m'] * 1e3:.2f} | {r['real_time_factor']:.2f} |"
             )
