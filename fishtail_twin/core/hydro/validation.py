@@ -346,43 +346,29 @@ def theodorsen_case(
     if motion not in ("heave", "pitch"):
         raise InputError(f"motion must be 'heave' or 'pitch', got {motion!r}")
     if motion == "heave":
-        h0 = 0.02 if amplitude is None else amplitude
-        run = _oscillating_wing(
-            k,
-            h0,
-            0.0,
-            0.0,
-            pivot,
-            aspect_ratio,
-            n_chord,
-            n_span,
-            dt_per_cycle,
-            cycles,
-            thickness=thickness,
-            progress=progress,
-        )
-        motion_hat = -1j * h0  # h = -y = h0 sin(wt) = Re(-i h0 e^{iwt})
-        lift_ref, mom_ref = theodorsen_lift_moment(k, motion_hat, 0.0, 2 * pivot - 1)
+        h0, a0 = (0.02 if amplitude is None else amplitude), 0.0
         scale = h0  # chord = 1
     else:
-        a0 = math.radians(2.0) if amplitude is None else amplitude
-        run = _oscillating_wing(
-            k,
-            0.0,
-            a0,
-            0.0,
-            pivot,
-            aspect_ratio,
-            n_chord,
-            n_span,
-            dt_per_cycle,
-            cycles,
-            thickness=thickness,
-            progress=progress,
-        )
-        motion_hat = -1j * a0
-        lift_ref, mom_ref = theodorsen_lift_moment(k, 0.0, motion_hat, 2 * pivot - 1)
+        h0, a0 = 0.0, (math.radians(2.0) if amplitude is None else amplitude)
         scale = a0
+    run = _oscillating_wing(
+        k,
+        h0,
+        a0,
+        0.0,
+        pivot,
+        aspect_ratio,
+        n_chord,
+        n_span,
+        dt_per_cycle,
+        cycles,
+        thickness=thickness,
+        progress=progress,
+    )
+    # h = -y = h0 sin(wt) = Re(-i h0 e^{iwt}); likewise alpha
+    heave_hat, pitch_hat = -1j * h0, -1j * a0
+    lift_ref, mom_ref = theodorsen_lift_moment(k, heave_hat, pitch_hat, 2 * pivot - 1)
+    motion_hat = heave_hat if motion == "heave" else pitch_hat
     sel = run["last"]
     t, w = run["t"][sel], run["omega"]
     cl_hat = _harmonic(t, run["cl_mid"][sel], w)
