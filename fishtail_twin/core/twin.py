@@ -30,7 +30,10 @@ Coupling scheme (``coupling``):
 * ``"strong"``: the same split, with Q_rest sub-iterated to convergence at t_{k+1} (fixed
   point with Aitken relaxation, Kuettler & Wall, Comput. Mech. 43 (2008) 61) instead of
   extrapolated: the reference the added-mass scheme is checked against. Each
-  sub-iteration re-solves the water at t_{k+1} from a copy of its state.
+  sub-iteration re-solves the water at t_{k+1} from a copy of its state. Measured with the
+  panel method towed at 0.1 m/s: the added-mass scheme is within 0.05 % (mean thrust) and
+  0.18 % (tip amplitude) of it. In still water the sub-iterations can stall: the wake
+  stays at the fin and the loads jump between states as its rows pass the fin panels.
 """
 
 from __future__ import annotations
@@ -276,6 +279,9 @@ class Twin:
                 denom = float(dr @ dr)
                 if denom > 0:
                     omega = -omega * float(r_prev @ dr) / denom
+                # Safeguard (the water's response is not smooth everywhere: wake rows that
+                # pass the fin): keep the relaxation in [0.1, 1].
+                omega = min(1.0, max(0.1, omega))
             guess = guess + omega * r
             r_prev = r
         raise SimulationError(

@@ -44,12 +44,12 @@ def test_added_mass_scheme_matches_strong_reference_standin(cfg):
 
 
 @pytest.fixture(scope="module")
-def panel_pair(cfg):
-    """Strong reference and added-mass scheme with the panel method (half-density mesh,
-    4 cycles, to keep the strong sub-iterations affordable in the suite)."""
-    coarse = scale_mesh(cfg, 0.5)
-    ref = run_case(coarse, Case(cycles=4, water="panel", coupling="strong")).stats
-    got = run_case(coarse, Case(cycles=4, water="panel", coupling="added_mass")).stats
+def panel_pair_towed(cfg):
+    """Strong reference and added-mass scheme with the panel method, default mesh, towed at
+    0.1 m/s (the wake leaves the fin), 4 cycles."""
+    case = {"cycles": 4, "water": "panel", "speed_m_s": 0.1}
+    ref = run_case(cfg, Case(coupling="strong", **case)).stats
+    got = run_case(cfg, Case(coupling="added_mass", **case)).stats
     return ref, got
 
 
@@ -59,19 +59,23 @@ def test_panel_lagged_coupling_diverges(cfg):
         twin.run(1.0)
 
 
-def test_panel_added_mass_scheme_tip_amplitude_within_1_percent_of_strong(panel_pair):
-    ref, got = panel_pair
+def test_panel_added_mass_scheme_matches_strong_reference_towed(panel_pair_towed):
+    ref, got = panel_pair_towed
+    # Issue 4: within 1 % (measured: thrust +0.05 %, tip amplitude -0.18 %)
+    np.testing.assert_allclose(got["mean_thrust_N"], ref["mean_thrust_N"], rtol=0.01)
     np.testing.assert_allclose(got["tip_amplitude_m"], ref["tip_amplitude_m"], rtol=0.01)
 
 
 @pytest.mark.xfail(
-    reason="panel method, half-density mesh, 4 cycles: the added-mass scheme's mean thrust "
-    "is 2.0 % below the strong reference (13.98 vs 14.26 mN; tip amplitude within 0.4 %)",
-    strict=False,
+    raises=SimulationError,
+    reason="still water, half-density mesh: the strong sub-iterations stall at t = 2.56 s "
+    "(relative residual 0.57 after 50): the panel loads jump between two states (joint-1 "
+    "torque 1.8 vs 10.5 mN*m) for nearly equal trial states while wake rows pass the fin, "
+    "so there is no fixed point to converge to",
+    strict=True,
 )
-def test_panel_added_mass_scheme_mean_thrust_within_1_percent_of_strong(panel_pair):
-    ref, got = panel_pair
-    np.testing.assert_allclose(got["mean_thrust_N"], ref["mean_thrust_N"], rtol=0.01)
+def test_panel_strong_reference_converges_in_still_water(cfg):
+    run_case(scale_mesh(cfg, 0.5), Case(cycles=4, water="panel", coupling="strong"))
 
 
 def test_save_and_restore_resumes_bit_identically(cfg):
