@@ -176,6 +176,11 @@ class TwinLaunch:
         self.node_args = {k: list(v) for k, v in (node_args or {}).items()}
         self.collect = list(collect)
         base = os.environ.get("ROS_LOG_DIR") or None
+        if base is not None and log_dir is None:
+            try:
+                Path(base).mkdir(parents=True, exist_ok=True)  # as ROS itself creates it
+            except OSError as exc:
+                raise InputError(f"ROS_LOG_DIR={base}: cannot create it ({exc.strerror})") from None
         self.log_dir = Path(log_dir or tempfile.mkdtemp(prefix="fishtail_launch_", dir=base))
         self.log_dir.mkdir(parents=True, exist_ok=True)
         self.startup_timeout_s = startup_timeout_s
