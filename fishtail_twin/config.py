@@ -244,6 +244,9 @@ class HydroConfig:
     far_field_ratio: float = _f("1", ">0", "point approximations beyond this x panel size")
     free_wake: bool = _f("", None, "wake vertices convect with the local velocity")
     wake_max_rows: int = _f("1", ">=1", "rows kept; older rows are dropped (cost bound)")
+    wake_fade_rows: int = _f(
+        "1", ">=0", "oldest rows whose influence ramps to 0 before the drop (< wake_max_rows)"
+    )
     vortex_core_alpha: float = _f("1", ">0", "alpha_L of the core growth model")
     vortex_core_a1: float = _f("1", ">=0", "a_1 (eddy-viscosity factor) of the core model")
     vortex_core_initial_radius_m: float = _f("m", ">0", "core radius of a just-shed row")

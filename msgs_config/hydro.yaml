@@ -13,6 +13,11 @@
     # 30 rows = 0.6 beat cycles at dt = 0.02 s: step cost 10 ms vs 18 ms at 60 rows; cycle-2
     # mean thrust +0.9 %, side-force amplitude -6.6 % vs the whole wake (BENCHMARKS.md)
     wake_max_rows: 30
+    # the oldest 5 rows fade out linearly (weight (30 - r) / 6) instead of vanishing in one
+    # step: in still water the oldest rows are still next to the fin, and an abrupt drop
+    # kicked dmu/dt (thrust spikes 17 mN from t = 0.6 s on vs 3 mN faded; mean thrust and
+    # 1f side-force harmonic within 0.5 %; docs/mesh_convergence_notes.md)
+    wake_fade_rows: 5
     vortex_core_alpha: 1.25643
     vortex_core_a1: 1.0e-4
     # about 1/3 of a fin panel: with 2 mm the free wake of a +-8 cm tail beat diverged in

@@ -66,15 +66,12 @@ def test_panel_added_mass_scheme_matches_strong_reference_towed(panel_pair_towed
     np.testing.assert_allclose(got["tip_amplitude_m"], ref["tip_amplitude_m"], rtol=0.01)
 
 
-@pytest.mark.xfail(
-    raises=SimulationError,
-    reason="still water, half-density mesh: the strong sub-iterations stall at t = 2.56 s "
-    "(relative residual 0.57 after 50): the panel loads jump between two states (joint-1 "
-    "torque 1.8 vs 10.5 mN*m) for nearly equal trial states while wake rows pass the fin, "
-    "so there is no fixed point to converge to",
-    strict=True,
-)
 def test_panel_strong_reference_converges_in_still_water(cfg):
+    # Was a strict xfail: with the oldest wake row dropped in one step the sub-iterations
+    # stalled at t = 2.56 s (relative residual 0.57 after 50; the loads jumped between two
+    # states). Since the oldest rows fade out (hydro.yaml wake_fade_rows) they converge; run_case
+    # raises SimulationError if they do not. Measured at this mesh, 4 cycles: added-mass
+    # scheme vs this reference, thrust +0.97 %, tip amplitude +1.16 %.
     run_case(scale_mesh(cfg, 0.5), Case(cycles=4, water="panel", coupling="strong"))
 
 
@@ -114,3 +111,41 @@ def test_summary_drops_transient_and_averages_whole_cycles(cfg):
     assert s["cycles_averaged"] == 2 and s["cycles_dropped"] == 2
     assert s["mean_thrust_N"] == 0.0  # no water, no force
     assert s["tip_amplitude_m"] > 0
+
+
+def _record(thrust, side):
+    from fishtail_twin.core.twin import TwinRecord
+
+    rec = TwinRecord()
+    for k in range(1, 301):  # 6 s at 50 steps per 1 Hz cycle
+        t = 0.02 * k
+        for name, v in (
+            ("t", t),
+            ("pressure_pa", 0.0),
+            ("tip_y_m", 0.01 * np.sin(2 * np.pi * t)),
+            ("thrust_n", thrust(k, t)),
+            ("side_force_n", side(t)),
+            ("yaw_moment_nm", 0.0),
+            ("power_w", 0.0),
+        ):
+            getattr(rec, name).append(v)
+        rec.q.append(np.zeros(4))
+    return rec
+
+
+def test_harmonic_amplitudes_of_a_known_signal():
+    def side(t):
+        return 0.1 * np.sin(2 * np.pi * t + 0.3)
+
+    clean = summarize(_record(lambda k, t: 0.02 + 0.01 * np.cos(4 * np.pi * t), side), 1.0, 2)
+    np.testing.assert_allclose(clean["side_force_1f_amplitude_N"], 0.1, rtol=1e-9)
+    np.testing.assert_allclose(clean["thrust_2f_amplitude_N"], 0.01, rtol=1e-9)
+    np.testing.assert_allclose(clean["thrust_amplitude_N"], 0.01, rtol=1e-3)  # sampled peaks
+
+    def spiky(k, t):  # one-step spikes of 5x the oscillation, 6 of them in the window
+        return 0.02 + 0.01 * np.cos(4 * np.pi * t) + (0.05 if k % 37 == 0 else 0.0)
+
+    s = summarize(_record(spiky, side), 1.0, 2)
+    assert s["thrust_amplitude_N"] > 0.03  # half peak-to-peak is taken over by the spikes
+    # the harmonic moves by at most 2/N * sum|spikes| = 2/200 * 6 * 0.05 = 0.003 N
+    assert abs(s["thrust_2f_amplitude_N"] - 0.01) <= 0.003

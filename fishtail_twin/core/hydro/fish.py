@@ -119,6 +119,7 @@ class FishHydro:
             far_field_ratio=hydro.far_field_ratio,
             free_wake=hydro.free_wake,
             wake_max_rows=hydro.wake_max_rows,
+            wake_fade_rows=hydro.wake_fade_rows,
             core_radius=hydro.vortex_core_initial_radius_m,
             core_alpha=hydro.vortex_core_alpha,
             core_a1=hydro.vortex_core_a1,

@@ -22,7 +22,13 @@ Formulation (Katz & Plotkin, *Low-Speed Aerodynamics*, 2nd ed., 2001):
   rings, every ring with a Vatistas core growing as r_c^2 = r_0^2 + 4 alpha_L (nu + a_1
   |Gamma|) age, Nguyen, Kim, Han & Han, J. Aircraft 2016; prescribed wake: the free stream
   only), the trailing edge at its new position starts a new row, and rows older than
-  ``wake_max_rows`` are dropped.
+  ``wake_max_rows`` are dropped. With ``wake_fade_rows`` = F > 0 the influence (potential at
+  the body and induced velocity) of the oldest F rows is weighted by (R - r) / (F + 1)
+  (row r, R = ``wake_max_rows``), so a row fades out linearly before it is dropped instead of
+  vanishing in one step: in still water the oldest kept rows are still next to the fin, and
+  an abrupt drop is a step in the Dirichlet right-hand side, i.e. an impulse in dmu/dt and
+  in the pressure (measured: thrust spikes from the first truncation on, 17 mN vs 3 mN; see
+  docs/mesh_convergence_notes.md). The stored ``mu`` stays the shed strength.
 * Surface velocity: the outer perturbation potential is -mu, so grad phi = -grad_s mu +
   sigma n (K&P Eq. 12.37 in least-squares form over neighbouring panels).
 * Pressure: unsteady Bernoulli in the body frame (K&P Eq. 13.28; REFERENCE §3)
@@ -247,6 +253,8 @@ class PanelSolver:
         shed_fraction: fraction of a step that the line leaving the trailing edge is convected
             in its first step (1 = the classic scheme; 0.5 puts each shed vortex at the
             middle of the interval of shedding it represents).
+        wake_fade_rows: oldest rows whose influence ramps linearly to 0 before they are
+            dropped (0: dropped abruptly; must be < ``wake_max_rows``).
         smoothing: half-thickness (m) over which the potential jump of an old wake panel
             is smoothed at the body's collocation points (:func:`._kernels.doublet_potential`;
             0 = exact, the default).
@@ -271,6 +279,7 @@ class PanelSolver:
         rigid_groups: np.ndarray | None = None,
         shed_fraction: float = 0.5,
         smoothing: float = 0.0,
+        wake_fade_rows: int = 0,
     ) -> None:
         self.mesh = mesh
         self.rho = float(rho)
@@ -278,6 +287,12 @@ class PanelSolver:
         self.far_field_ratio = float(far_field_ratio)
         self.free_wake = bool(free_wake)
         self.wake_max_rows = int(wake_max_rows)
+        self.wake_fade_rows = int(wake_fade_rows)
+        if not 0 <= self.wake_fade_rows < self.wake_max_rows:
+            raise HydroError(
+                f"wake_fade_rows must be in [0, wake_max_rows = {self.wake_max_rows}), "
+                f"got {self.wake_fade_rows}"
+            )
         self.core_radius = float(core_radius)
         self.core_alpha = float(core_alpha)
         self.core_a1 = float(core_a1)
@@ -317,6 +332,14 @@ class PanelSolver:
             raise HydroError(f"panel {int(np.argmax(bad))} has zero area in this pose")
         return corners, pdata
 
+    def fade_weights(self, n_rows: int) -> np.ndarray:
+        """(n_rows,) weight of wake rows 0 (newest) .. n_rows - 1 in their influence:
+        min(1, (R - r) / (F + 1)), R = ``wake_max_rows``, F = ``wake_fade_rows``."""
+        if self.wake_fade_rows == 0:
+            return np.ones(n_rows)
+        r = np.arange(n_rows)
+        return np.clip((self.wake_max_rows - r) / (self.wake_fade_rows + 1.0), 0.0, 1.0)
+
     def core_radii(self, mu: np.ndarray, age: np.ndarray) -> np.ndarray:
         """(R, Nte) core radius of each wake ring, m (REFERENCE §3 growth law)."""
         growth = 4.0 * self.core_alpha * (self.nu + self.core_a1 * np.abs(mu)) * age[:, None]
@@ -350,8 +373,9 @@ class PanelSolver:
         cores = np.full(gamma.shape[0], self.core_radius)
         if wake is not None and wake.n_rows:
             lines = wake.lines if wake_lines is None else wake_lines
+            mu_eff = wake.mu * self.fade_weights(wake.n_rows)[:, None]
             w_ends, w_gamma, w_cores = wake_segments(
-                lines, wake.mu, self.core_radii(wake.mu, wake.age)
+                lines, mu_eff, self.core_radii(wake.mu, wake.age)
             )
             ends = np.concatenate([ends, w_ends])
             gamma = np.concatenate([gamma, w_gamma])
@@ -457,10 +481,12 @@ class PanelSolver:
             if mu_old.shape[0]:
                 phi_w = np.empty(centers.shape[0])
                 cores = np.full(mu_old.size, self.smoothing)
+                # the old rows are rows 1 .. keep of the new wake (row 0: the Kutta row)
+                weight = self.fade_weights(mu_old.shape[0] + 1)[1:, None]
                 K.doublet_potential(
                     wc[n_te:],
                     wpd[n_te:],
-                    mu_old.ravel(),
+                    np.ascontiguousarray((mu_old * weight).ravel()),
                     cores,
                     centers,
                     self.far_field_ratio,

@@ -146,3 +146,33 @@ def test_towed_fish(cfg, chain):
     beating = FishHydro(cfg.robot, towed)
     thrust = [beating.step(kinematics(chain, k / 50)).force[0] for k in range(101)]
     assert np.mean(thrust[51:]) > 0  # measured 0.065 N (0.080 N in still water)
+
+
+def _thrust_kinks(cfg, chain, fade_rows: int, rows: int = 10, n: int = 50):
+    """Largest |second difference| of the thrust (N) before and after the wake starts being
+    truncated, for a smooth travelling wave (half of AMP) in still water."""
+    hyd = dataclasses.replace(cfg.hydro, wake_max_rows=rows, wake_fade_rows=fade_rows)
+    water = FishHydro(cfg.robot, hyd)
+    fx = np.array(
+        [water.step(kinematics(chain, k / n, amp=0.5 * AMP)).force[0] for k in range(1, 2 * n + 1)]
+    )
+    d2 = np.abs(np.diff(fx, 2))
+    return d2[2 : rows - 2].max(), d2[rows:].max()
+
+
+def test_wake_truncation_does_not_kick_the_loads(cfg, chain):
+    # Dropping the oldest wake row in one step while it is still next to the fin is a step
+    # in the Dirichlet right-hand side, i.e. an impulse in dmu/dt. Measured here (10 rows,
+    # 50 steps per cycle): before / after the first drop 2.0 / 352 mN with the abrupt drop,
+    # 2.9 / 9.8 mN with the oldest 3 rows faded out. Bound: the motion is smooth, so after the
+    # drop the kinks may grow with the wake's own roll-up but not by an order of magnitude.
+    before, after = _thrust_kinks(cfg, chain, fade_rows=3)
+    assert after < 5.0 * before, (before, after)
+    before0, after0 = _thrust_kinks(cfg, chain, fade_rows=0)
+    assert after0 > 5.0 * before0  # the abrupt drop: this test discriminates
+
+
+def test_wake_fade_rows_must_be_below_max_rows(cfg):
+    hyd = dataclasses.replace(cfg.hydro, wake_max_rows=4, wake_fade_rows=4)
+    with pytest.raises(HydroError, match="wake_fade_rows"):
+        FishHydro(cfg.robot, hyd)
