@@ -337,8 +337,9 @@ def _check_loads(loads: HydroLoads, t: float) -> None:
 def summarize(rec: TwinRecord, frequency_hz: float, transient_cycles: int) -> dict[str, float]:
     """Cycle statistics over whole cycles after ``transient_cycles`` start-up cycles.
 
-    Means are over an integer number of pump cycles; amplitudes are half the peak-to-peak
-    range over the same window.
+    Means are over an integer number of pump cycles; ``*_amplitude_*`` are half the
+    peak-to-peak range over the same window (spikes included), ``*_1f_`` / ``*_2f_`` the
+    Fourier amplitudes at the pump frequency and at twice it.
     """
     a = rec.arrays()
     t = a["t"]
@@ -356,11 +357,19 @@ def summarize(rec: TwinRecord, frequency_hz: float, transient_cycles: int) -> di
     def amp(x: np.ndarray) -> float:
         return 0.5 * float(np.max(x[w]) - np.min(x[w]))
 
+    def harmonic(x: np.ndarray, order: int) -> float:
+        # Fourier amplitude of the order-th pump harmonic over the whole-cycle window
+        # (2/N |sum x e^{-i order w t}|); insensitive to step-to-step spikes.
+        phase = 2.0 * np.pi * order * frequency_hz * t[w]
+        return float(2.0 * np.abs(np.mean(x[w] * np.exp(-1j * phase))))
+
     return {
         "mean_thrust_N": float(np.mean(a["thrust_n"][w])),
         "thrust_amplitude_N": amp(a["thrust_n"]),
+        "thrust_2f_amplitude_N": harmonic(a["thrust_n"], 2),
         "mean_side_force_N": float(np.mean(a["side_force_n"][w])),
         "side_force_amplitude_N": amp(a["side_force_n"]),
+        "side_force_1f_amplitude_N": harmonic(a["side_force_n"], 1),
         "tip_amplitude_m": amp(a["tip_y_m"]),
         "mean_power_W": float(np.mean(a["power_w"][w])),
         "cycles_averaged": float(n_cycles),
