@@ -120,11 +120,13 @@ def run(args: argparse.Namespace) -> int:
     )
     print(
         f"  mean thrust      {stats['mean_thrust_N'] * 1e3:9.3f} mN"
-        f"   (amplitude {stats['thrust_amplitude_N'] * 1e3:.3f} mN)"
+        f"   (amplitude {stats['thrust_amplitude_N'] * 1e3:.3f} mN, "
+        f"2f harmonic {stats['thrust_2f_amplitude_N'] * 1e3:.3f} mN)"
     )
     print(
         f"  mean side force  {stats['mean_side_force_N'] * 1e3:9.3f} mN"
-        f"   (amplitude {stats['side_force_amplitude_N'] * 1e3:.3f} mN)"
+        f"   (amplitude {stats['side_force_amplitude_N'] * 1e3:.3f} mN, "
+        f"1f harmonic {stats['side_force_1f_amplitude_N'] * 1e3:.3f} mN)"
     )
     print(f"  tip amplitude    {stats['tip_amplitude_m'] * 1e3:9.2f} mm")
     print(f"  mean power       {stats['mean_power_W'] * 1e3:9.3f} mW")
