@@ -112,3 +112,41 @@ def test_summary_drops_transient_and_averages_whole_cycles(cfg):
     assert s["mean_thrust_N"] == 0.0  # no water, no force
     assert s["tip_amplitude_m"] > 0
 
+
+def _record(thrust, side):
+    from fishtail_twin.core.twin import TwinRecord
+
+    rec = TwinRecord()
+    for k in range(1, 301):  # 6 s at 50 steps per 1 Hz cycle
+        t = 0.02 * k
+        for name, v in (
+            ("t", t),
+            ("pressure_pa", 0.0),
+            ("tip_y_m", 0.01 * np.sin(2 * np.pi * t)),
+            ("thrust_n", thrust(k, t)),
+            ("side_force_n", side(t)),
+            ("yaw_moment_nm", 0.0),
+            ("power_w", 0.0),
+        ):
+            getattr(rec, name).append(v)
+        rec.q.append(np.zeros(4))
+    return rec
+
+
+def test_harmonic_amplitudes_of_a_known_signal():
+    def side(t):
+        return 0.1 * np.sin(2 * np.pi * t + 0.3)
+
+    clean = summarize(_record(lambda k, t: 0.02 + 0.01 * np.cos(4 * np.pi * t), side), 1.0, 2)
+    np.testing.assert_allclose(clean["side_force_1f_amplitude_N"], 0.1, rtol=1e-9)
+    np.testing.assert_allclose(clean["thrust_2f_amplitude_N"], 0.01, rtol=1e-9)
+    # half peak-to-peak of the samples: the 2f trough falls between samples (cos(0.04 pi))
+    np.testing.assert_allclose(clean["thrust_amplitude_N"], 0.01, rtol=5e-3)
+
+    def spiky(k, t):  # one-step spikes of 5x the oscillation, 6 of them in the window
+        return 0.02 + 0.01 * np.cos(4 * np.pi * t) + (0.05 if k % 37 == 0 else 0.0)
+
+    s = summarize(_record(spiky, side), 1.0, 2)
+    assert s["thrust_amplitude_N"] > 0.03  # half peak-to-peak is taken over by the spikes
+    # the harmonic moves by at most 2/N * sum|spikes| = 2/200 * 6 * 0.05 = 0.003 N
+    assert abs(s["thrust_2f_amplitude_N"] - 0.01) <= 0.003
