@@ -42,8 +42,14 @@ def scale_mesh(cfg: TwinConfig, factor: float) -> TwinConfig:
 
 
 def _with_steps_per_cycle(cfg: TwinConfig, n: int) -> TwinConfig:
+    """n steps per pump cycle, with the wake rows scaled so the wake keeps its age span."""
     dt = 1.0 / (cfg.pump.frequency_hz * n)
-    return dataclasses.replace(cfg, chain=dataclasses.replace(cfg.chain, dt_s=dt))
+    rows = max(1, round(cfg.hydro.wake_max_rows * n / _steps_per_cycle(cfg)))
+    return dataclasses.replace(
+        cfg,
+        chain=dataclasses.replace(cfg.chain, dt_s=dt),
+        hydro=dataclasses.replace(cfg.hydro, wake_max_rows=rows),
+    )
 
 
 def _with_wake_rows(cfg: TwinConfig, rows: int) -> TwinConfig:
