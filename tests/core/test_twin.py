@@ -43,36 +43,24 @@ def test_added_mass_scheme_matches_strong_reference_standin(cfg):
     np.testing.assert_allclose(got["tip_amplitude_m"], ref["tip_amplitude_m"], rtol=0.01)
 
 
-@pytest.fixture(scope="module")
-def panel_pair_towed(cfg):
-    """Strong reference and added-mass scheme with the panel method, default mesh, towed at
-    0.1 m/s (the wake leaves the fin), 4 cycles."""
-    case = {"cycles": 4, "water": "panel", "speed_m_s": 0.1}
-    ref = run_case(cfg, Case(coupling="strong", **case)).stats
-    got = run_case(cfg, Case(coupling="added_mass", **case)).stats
-    return ref, got
-
-
 def test_panel_lagged_coupling_diverges(cfg):
     twin = Twin(scale_mesh(cfg, 0.5), make_water(scale_mesh(cfg, 0.5), "panel"), "lagged")
     with pytest.raises(SimulationError, match="diverged|non-finite|did not converge"):
         twin.run(1.0)
 
 
-def test_panel_added_mass_scheme_matches_strong_reference_towed(panel_pair_towed):
-    ref, got = panel_pair_towed
-    # Issue 4: within 1 % (measured: thrust +0.05 %, tip amplitude -0.18 %)
+@pytest.mark.parametrize("speed", [0.0, 0.1], ids=["still_water", "towed_0.1"])
+def test_panel_added_mass_scheme_matches_strong_reference(cfg, speed):
+    """Default mesh, 300 kPa, 4 cycles. The strong sub-iterations converge in still water
+    since the oldest wake rows fade out instead of being cut (hydro.yaml wake_fade_rows);
+    before that they stalled at t = 2.56 s. Measured: still water thrust +0.7 %, tip
+    +0.5 %; towed thrust +0.05 %, tip -0.18 %."""
+    case = {"cycles": 4, "water": "panel", "speed_m_s": speed}
+    ref = run_case(cfg, Case(coupling="strong", **case)).stats
+    got = run_case(cfg, Case(coupling="added_mass", **case)).stats
+    # Issue 4: within 1 % of the strongly coupled reference
     np.testing.assert_allclose(got["mean_thrust_N"], ref["mean_thrust_N"], rtol=0.01)
     np.testing.assert_allclose(got["tip_amplitude_m"], ref["tip_amplitude_m"], rtol=0.01)
-
-
-def test_panel_strong_reference_converges_in_still_water(cfg):
-    # Was a strict xfail: with the oldest wake row dropped in one step the sub-iterations
-    # stalled at t = 2.56 s (relative residual 0.57 after 50; the loads jumped between two
-    # states). Since the oldest rows fade out (hydro.yaml wake_fade_rows) they converge; run_case
-    # raises SimulationError if they do not. Measured at this mesh, 4 cycles: added-mass
-    # scheme vs this reference, thrust +0.97 %, tip amplitude +1.16 %.
-    run_case(scale_mesh(cfg, 0.5), Case(cycles=4, water="panel", coupling="strong"))
 
 
 def test_save_and_restore_resumes_bit_identically(cfg):
