@@ -43,8 +43,9 @@ estimate the in-water frequencies here, never by the twin itself):
 ``e`` is chosen so that the frequency-domain fin-tip amplitude at 300 kPa and 1 Hz in water
 is ``TARGET_TIP_AMPLITUDE_M`` = 2.5 cm (REFERENCE.md §2) under this strip model first. The
 3D panel method gives less added mass than the strip model (first wet mode 1.56 Hz against
-1.24 Hz, so less resonant gain at 1 Hz), and the coupled twin gave 1.871 cm with that torque; :func:`fishtail_twin.core.sizing.
-size_torque_in_water` rescaled it by ``PANEL_TORQUE_FACTOR`` = 1.3148 (three coupled runs,
+1.24 Hz, so less resonant gain at 1 Hz), and the coupled twin gave 1.871 cm with that
+torque; :func:`fishtail_twin.core.sizing.size_torque_in_water` rescaled it by
+``PANEL_TORQUE_FACTOR`` = 1.3148 (three coupled runs,
 default mesh, 6 cycles: 18.71 -> 25.43 -> 25.00 mm), so the shipped effectiveness is
 e = 0.0198 x 1.3148 = 0.0260. ``default_chain_config`` applies that factor.
 """
