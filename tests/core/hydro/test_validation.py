@@ -1,5 +1,5 @@
 """Unsteady validation cases (REFERENCE §4). Where the panel method misses the issue's
-tolerance the comparison stays visible as an xfail carrying the measured number.
+tolerance the comparison stays visible as an expected failure carrying the measured number.
 
 Settings: rectangular NACA 0012 wing, AR 20, midspan strip, 16 chordwise panels per side,
 8 spanwise, 80 steps per cycle, 2 cycles (last cycle analysed), prescribed wake.
@@ -11,6 +11,25 @@ import numpy as np
 import pytest
 
 from fishtail_twin.core.hydro import validation as V
+
+# Measured disagreements with the references, kept visible as expected failures.
+THEODORSEN_PHASE_K01 = (
+    "phase error measured +3.48 deg at k = 0.1 (AR 20: the wake wavelength "
+    "31 c exceeds the span, so the 3D wake matters)"
+)
+THEODORSEN_AMPLITUDE = (
+    "lift amplitude vs Theodorsen: measured +7.3 % (k=0.1), +11.4 % (k=0.5), "
+    "+11.2 % (k=1), pitch +9.4 % (k=0.5) at 16x8 panels, 80 steps/cycle; converging "
+    "slowly (k=0.5: +18.1 % at 10 panels/40 steps, +7.9 % at 24/160, +7.2 % at 32/160)"
+)
+GARRICK_THRUST = (
+    "Garrick heave C_T at k = 1, h0/c = 0.05: measured +6.3 % (efficiency 0.542 vs 0.558, -2.8 %)"
+)
+WAGNER_BUILD_UP = (
+    "Wagner build-up on the AR-20 wing (midspan, ratio to its own 3D steady lift): "
+    "measured Phi(2) = 0.739 vs 0.666 (+11 %), Phi(10) = 0.923 vs 0.879 (+5 %); probably "
+    "in part because a finite wing nears its (lower) 3D steady lift sooner than 2D Wagner"
+)
 
 FINE = {"n_chord": 16, "dt_per_cycle": 80, "cycles": 2}
 
@@ -36,11 +55,7 @@ def test_theodorsen_function_values():
     [
         pytest.param(
             0.1,
-            marks=pytest.mark.xfail(
-                reason="phase error measured +3.48 deg at k = 0.1 (AR 20: the wake wavelength "
-                "31 c exceeds the span, so the 3D wake matters)",
-                strict=True,
-            ),
+            marks=pytest.mark.xfail(reason=THEODORSEN_PHASE_K01, strict=True),
         ),
         0.5,  # measured +2.06 deg
         1.0,  # measured -0.21 deg
@@ -51,12 +66,7 @@ def test_theodorsen_heave_phase_within_3_deg(k):
     assert abs(r["phase_error_deg"]) < 3.0
 
 
-@pytest.mark.xfail(
-    reason="lift amplitude vs Theodorsen: measured +7.3 % (k=0.1), +11.4 % (k=0.5), "
-    "+11.2 % (k=1), pitch +9.4 % (k=0.5) at 16x8 panels, 80 steps/cycle; converging "
-    "slowly (k=0.5: +18.1 % at 10 panels/40 steps, +7.9 % at 24/160, +7.2 % at 32/160)",
-    strict=True,
-)
+@pytest.mark.xfail(reason=THEODORSEN_AMPLITUDE, strict=True)
 @pytest.mark.parametrize("motion", ["heave", "pitch"])
 def test_theodorsen_lift_amplitude_within_3_percent(motion):
     (r,) = V.theodorsen_case(k=0.5, motion=motion, **FINE)
@@ -71,11 +81,7 @@ def test_theodorsen_converges_with_resolution():
     assert abs(fine["phase_error_deg"]) < abs(coarse["phase_error_deg"])
 
 
-@pytest.mark.xfail(
-    reason="Garrick heave C_T at k = 1, h0/c = 0.05: measured +6.3 % (efficiency 0.542 vs "
-    "0.558, -2.8 %)",
-    strict=True,
-)
+@pytest.mark.xfail(reason=GARRICK_THRUST, strict=True)
 def test_garrick_thrust_within_5_percent():
     (r,) = V.garrick_case(k=1.0, amplitude=0.05, **FINE)
     np.testing.assert_allclose(r["computed"], r["reference"], rtol=0.05)
@@ -87,12 +93,7 @@ def test_garrick_efficiency():
     np.testing.assert_allclose(r["efficiency"], r["efficiency_ref"], rtol=0.05)
 
 
-@pytest.mark.xfail(
-    reason="Wagner build-up on the AR-20 wing (midspan, ratio to its own 3D steady lift): "
-    "measured Phi(2) = 0.739 vs 0.666 (+11 %), Phi(10) = 0.923 vs 0.879 (+5 %); probably "
-    "in part because a finite wing nears its (lower) 3D steady lift sooner than 2D Wagner",
-    strict=True,
-)
+@pytest.mark.xfail(reason=WAGNER_BUILD_UP, strict=True)
 def test_wagner_build_up_within_3_percent():
     records = V.wagner_case()
     for r in records:
