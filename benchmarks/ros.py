@@ -22,11 +22,11 @@ import tempfile
 import time
 from pathlib import Path
 
+from benchmarks._ros_splits import TABLE_HEAD, Run, measure, table
 from fishtail_twin.config import config_variant, load_config
 from fishtail_twin.core.scenario import make_water
 from fishtail_twin.core.twin import Twin
 from fishtail_twin.errors import FishtailError
-from fishtail_twin.ros.launch import TwinLaunch
 
 NAME = "ros"
 
@@ -41,41 +41,15 @@ def _offline(config: Path, steps: int) -> float:
     return (time.perf_counter() - t0) / steps
 
 
-def _launched(config: Path, duration: float, **kw) -> tuple[float, float, float]:
-    """(wall s per step, real-time factor, physics s per step), after a 0.2 s warm-up.
-
-    Physics per step is the mean time of the hydro node's water-model call plus the
-    dynamics node's structure step (the two run one after the other in lockstep), as the
-    nodes themselves measured it in this run.
-    """
-    with TwinLaunch(config, **kw) as twin:
-        twin.start()
-        warm = twin.run_until(0.2)
-        if not warm.ok:
-            raise RuntimeError(warm.message)
-        # run_until returns the same (updated) result object: keep the warm-up numbers.
-        s0, w0, t0 = warm.steps, warm.wall_time_s, warm.sim_time_s
-        res = twin.run_until(0.2 + duration)
-        if not res.ok:
-            raise RuntimeError(res.message)
-    res = twin.result  # after stop(): with the nodes' physics timings
-    physics = 0.0
-    for name in ("hydro", "dynamics"):
-        st = res.nodes[name]
-        if not st.physics_calls or st.physics_calls < 2:
-            raise RuntimeError(f"the {name} node reported no physics timing")
-        physics += st.physics_rest_s / (st.physics_calls - 1)
-    per_step = (res.wall_time_s - w0) / (res.steps - s0)
-    return per_step, (res.sim_time_s - t0) / (res.wall_time_s - w0), physics
-
-
 def run(quick: bool = False) -> str:
     duration = 1.0 if quick else 5.0
     # A domain of its own, so that no other twin on this machine (domain 0) joins in.
     domain = 1 + os.getpid() % 100
+    load0 = os.getloadavg()[0]
     rows = []
     failed: list[str] = []
     bare_rows: list[str] = []
+    runs: dict[str, tuple[Run, Run, Run]] = {}
     with tempfile.TemporaryDirectory(prefix="fishtail_bench_ros_") as tmp:
         work = Path(tmp)
         for model in ("panel", "standin"):
@@ -84,18 +58,18 @@ def run(quick: bool = False) -> str:
             steps = int(round(duration / dt))
             try:
                 off = _offline(config, steps)
-                launched = _launched(
-                    config, duration, record=work / f"bag_{model}", domain_id=domain
-                )
-                composed = _launched(config, duration, composed=True, domain_id=domain)
-                bare = _launched(config, duration, domain_id=domain)  # no recorder
+                launched = measure(config, duration, record=work / f"bag_{model}", domain_id=domain)
+                composed = measure(config, duration, composed=True, domain_id=domain)
+                bare = measure(config, duration, domain_id=domain)  # no recorder
             except (FishtailError, RuntimeError) as exc:
                 failed.append(f"- {model}: not measured, the run failed: {exc}")
                 continue
             rows.append((model, dt, off, launched, composed))
+            runs[model] = (launched, composed, bare)
             bare_rows.append(
-                f"- {model}: 3 node processes without the recorder: {bare[0] * 1e3:.2f} ms/step, "
-                f"RTF {bare[1]:.2f}, messaging {1 - bare[2] / bare[0]:.0%}"
+                f"- {model}: 3 node processes without the recorder: {bare.wall * 1e3:.2f} ms/step, "
+                f"RTF {bare.rtf:.2f}, messaging {1 - bare.physics / bare.wall:.0%}, "
+                f"ROS {bare.overhead * 1e3:.2f} ms/step"
             )
     lines = [
         f"Lockstep, default config, {duration:g} s of sim time after a 0.2 s warm-up "
@@ -108,28 +82,76 @@ def run(quick: bool = False) -> str:
         "| physics ms | messaging | composed: ms/step | RTF | physics ms | messaging |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for model, dt, off, (p_step, p_rtf, p_phys), (c_step, c_rtf, c_phys) in rows:
+    for model, dt, off, launched, composed in rows:
+        p_step, p_rtf, p_phys = launched.wall, launched.rtf, launched.physics
+        c_step, c_rtf, c_phys = composed.wall, composed.rtf, composed.physics
         lines.append(
             f"| {model} | {off * 1e3:.2f} ({dt / off:.2f}) | {p_step * 1e3:.2f} | {p_rtf:.2f} | "
             f"{p_phys * 1e3:.2f} | {1 - p_phys / p_step:.0%} | {c_step * 1e3:.2f} | "
             f"{c_rtf:.2f} | {c_phys * 1e3:.2f} | {1 - c_phys / c_step:.0%} |"
         )
     lines += ["", *bare_rows] if bare_rows else []
-    for model, _, _, (p_step, p_rtf, p_phys), _ in rows:
-        if model == "panel":
-            share = 1 - p_phys / p_step
-            lines += [
-                "",
-                f"Default mesh, launched: RTF {p_rtf:.2f} (target >= 2: "
-                f"{'met' if p_rtf >= 2 else 'not met'}), messaging {share:.0%} of the step "
-                f"(target <= 10 %: {'met' if share <= 0.10 else 'not met'}).",
-            ]
+    lines += _targets(runs)
+    lines += _split_section(runs)
     lines += ["", *failed] if failed else []
     lines += [
         "",
-        "Targets (issue 5): launched RTF >= 2 with the default mesh; messaging <= 10 % of the "
-        "step. The stand-in row shows the messaging cost alone (its physics is under 1 ms "
-        "per step). The machine has 2 cores shared with other work, so timings vary by up "
-        "to ~2x between runs; the physics and messaging columns come from the same run.",
+        "The stand-in row shows the messaging cost alone (its physics is under 1 ms per "
+        "step). The machine has 2 cores shared with other work, so timings vary by up to ~2x "
+        "between runs; the physics and messaging columns come from the same run.",
+        "",
+        f"_Load average (1 min) {load0:.1f} at the start, {os.getloadavg()[0]:.1f} at the end "
+        "(2 cores)._",
     ]
     return "\n".join(lines)
+
+
+def _met(ok: bool) -> str:
+    return "met" if ok else "**not met**"
+
+
+def _targets(runs: dict[str, tuple[Run, Run, Run]]) -> list[str]:
+    """The issue-10 targets that this suite measures, with their measured values."""
+    out = ["", "| target (issue 10) | measured | |", "|---|---|---|"]
+    if "panel" in runs:
+        launched, composed, _ = runs["panel"]
+        out.append(
+            f"| launched (3 procs + recorder) >= 3x real time | {launched.rtf:.2f}x "
+            f"| {_met(launched.rtf >= 3)} |"
+        )
+        out.append(
+            f"| composed >= 3.5x real time | {composed.rtf:.2f}x | {_met(composed.rtf >= 3.5)} |"
+        )
+    if "standin" in runs:
+        launched, composed, _ = runs["standin"]
+        out.append(
+            f"| ROS per step, launched (stand-in) <= 1.0 ms | "
+            f"{launched.overhead * 1e3:.2f} ms | {_met(launched.overhead <= 1e-3)} |"
+        )
+        out.append(
+            f"| ROS per step, composed (stand-in) <= 0.5 ms | "
+            f"{composed.overhead * 1e3:.2f} ms | {_met(composed.overhead <= 0.5e-3)} |"
+        )
+    return out
+
+
+def _split_section(runs: dict[str, tuple[Run, Run, Run]]) -> list[str]:
+    """Where the ROS time per step goes (the stand-in runs, whose physics is ~0.6 ms)."""
+    if "standin" not in runs:
+        return []
+    launched, composed, _ = runs["standin"]
+    return [
+        "",
+        "**Where the time per step goes** (stand-in water; ms per lockstep step, same runs "
+        "as the table above). Sections are wall time inside the nodes' callbacks "
+        "(fishtail_twin/ros/splits.py): physics = the core calls; convert in = message to "
+        "arrays; build msgs = arrays to messages (incl. the kinematics of the poses); "
+        "publish = the rclpy publish calls (serialization and the hand-over to Fast DDS); "
+        "executor = the node's main-thread CPU outside its callbacks (waits, takes, "
+        "deserialization); middleware threads = its other threads' CPU (Fast DDS). "
+        "'ROS' = wall time per step minus the physics.",
+        "",
+        *TABLE_HEAD,
+        *table("launched", launched),
+        *table("composed", composed),
+    ]

@@ -50,6 +50,7 @@ from fishtail_twin.ros import convert, topics
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.registry import TIME_MODES
 from fishtail_twin.ros.spin import run_node
+from fishtail_twin.ros.splits import Splits
 from fishtail_twin.ros.timing import StepTimer
 
 __all__ = ["DynamicsNode", "main"]
@@ -92,6 +93,7 @@ class DynamicsNode(Node):
         self.max_lag_s = 0.0
         self._published_ns = -1  # stamp of the last state published
         self.step_timer = StepTimer()  # wall time of each structure step
+        self.splits = Splits()  # where the time per step goes (bench `ros`)
         self._requested_ns = 0  # last /clock published
         t = self.topics
         self._pub_js = topics.publisher(self, t.joint_states)
@@ -135,22 +137,28 @@ class DynamicsNode(Node):
             self._request_next()
 
     def _on_pressure(self, msg: FluidPressure) -> None:
-        ns, p = convert.pressure_from_msg(msg)
-        if ns == (self.k + 1) * self.dt_ns:
-            self._pressure[ns] = p
-            self._try_step()
+        with self.splits.section("callback"):
+            with self.splits.section("convert"):
+                ns, p = convert.pressure_from_msg(msg)
+            if ns == (self.k + 1) * self.dt_ns:
+                self._pressure[ns] = p
+                self._try_step()
 
     def _on_torques(self, msg: JointState) -> None:
-        ns, _, _, effort = convert.joint_state_arrays(msg)
-        if ns == self.k * self.dt_ns:
-            self._torques[ns] = effort
-            self._try_step()
+        with self.splits.section("callback"):
+            with self.splits.section("convert"):
+                ns, _, _, effort = convert.joint_state_arrays(msg)
+            if ns == self.k * self.dt_ns:
+                self._torques[ns] = effort
+                self._try_step()
 
     def _on_added_mass(self, msg: Float64MultiArray) -> None:
-        t, m_a, acc = convert.added_mass_from_msg(msg)
-        if t == self.state.t:
-            self._added[t] = (m_a, acc)
-            self._try_step()
+        with self.splits.section("callback"):
+            with self.splits.section("convert"):
+                t, m_a, acc = convert.added_mass_from_msg(msg)
+            if t == self.state.t:
+                self._added[t] = (m_a, acc)
+                self._try_step()
 
     # ------------------------------------------------------------------ stepping
     def _try_step(self) -> None:
@@ -173,10 +181,11 @@ class DynamicsNode(Node):
             added_mass_acceleration=acc,
         )
         # structure_step returns the coupling memory (Q_rest,k); fed back next step.
-        with self.step_timer:
+        with self.step_timer, self.splits.section("physics"):
             self.state, self._rest = structure_step(
                 self.chain, self.state, p1, loads, self._rest, dt=self.dt
             )
+        self.splits.step()
         self.k += 1
         self.pressure_pa = p1
         if self.mode == "realtime":
@@ -202,6 +211,10 @@ class DynamicsNode(Node):
         self._publish_state()
 
     def _on_pace(self) -> None:
+        with self.splits.section("callback"):
+            self._on_pace_()
+
+    def _on_pace_(self) -> None:
         if self._pace_timer is not None:
             self.destroy_timer(self._pace_timer)
             self._pace_timer = None
@@ -211,13 +224,21 @@ class DynamicsNode(Node):
         ns = self.k * self.dt_ns
         s = self.state
         # What the next solve waits for goes out first: the hydro inputs, then the clock.
-        self._pub_qdd.publish(convert.stamped_array_msg(s.t, s.qdd, ["joint"]))
-        self._pub_js.publish(
-            convert.joint_state_msg(ns, s.q, s.qd, self.chain.pressure_torque(self.pressure_pa))
-        )
+        sp = self.splits
+        with sp.section("build"):
+            qdd = convert.stamped_array_msg(s.t, s.qdd, ["joint"])
+            js = convert.joint_state_msg(
+                ns, s.q, s.qd, self.chain.pressure_torque(self.pressure_pa)
+            )
+        with sp.section("publish"):
+            self._pub_qdd.publish(qdd)
+            self._pub_js.publish(js)
         self._published_ns = ns
         self._request_next()
-        self._pub_poses.publish(convert.link_poses_msg(ns, self.chain.kinematics(s)))
+        with sp.section("build"):
+            poses = convert.link_poses_msg(ns, self.chain.kinematics(s))
+        with sp.section("publish"):
+            self._pub_poses.publish(poses)
 
     def _request_next(self) -> None:
         """Publish /clock = t_{k+1} once, if the run limit allows it."""
@@ -225,7 +246,10 @@ class DynamicsNode(Node):
         if self.run_until_ns is None or ns1 > self.run_until_ns or ns1 <= self._requested_ns:
             return
         self._requested_ns = ns1
-        self._pub_clock.publish(convert.clock_msg(ns1))
+        with self.splits.section("build"):
+            msg = convert.clock_msg(ns1)
+        with self.splits.section("publish"):
+            self._pub_clock.publish(msg)
 
 
 def main(args: Sequence[str] | None = None, cfg: TwinConfig | None = None) -> int:

@@ -36,6 +36,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
+from visualization_msgs.msg import MarkerArray
 
 from fishtail_twin.config import HydroConfig, RobotConfig, TopicsConfig, TwinConfig, load_config
 from fishtail_twin.core.chain import Chain, ChainState
@@ -45,6 +46,7 @@ from fishtail_twin.core.scenario import make_water
 from fishtail_twin.ros import convert, topics
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.spin import run_node
+from fishtail_twin.ros.splits import Splits
 from fishtail_twin.ros.timing import StepTimer
 
 __all__ = ["HydroNode", "tail_segments", "main"]
@@ -83,6 +85,7 @@ class HydroNode(Node):
         self.get_logger().info(f"water model: {hydro.model} ({type(self.water).__name__})")
         self.steps = 0
         self.step_timer = StepTimer()  # wall time of each water-model step
+        self.splits = Splits()  # where the time per step goes (bench `ros`)
         self._q: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._qdd: dict[int, tuple[float, np.ndarray]] = {}
         self._done_ns = -1
@@ -101,17 +104,21 @@ class HydroNode(Node):
         topics.subscription(self, t.joint_accelerations, self._on_qdd)
 
     def _on_joint_states(self, msg: JointState) -> None:
-        ns, q, qd, _ = convert.joint_state_arrays(msg)
-        if ns > self._done_ns:
-            self._q[ns] = (q, qd)
-            self._try_solve(ns)
+        with self.splits.section("callback"):
+            with self.splits.section("convert"):
+                ns, q, qd, _ = convert.joint_state_arrays(msg)
+            if ns > self._done_ns:
+                self._q[ns] = (q, qd)
+                self._try_solve(ns)
 
     def _on_qdd(self, msg: Float64MultiArray) -> None:
-        t, qdd = convert.stamped_array_from_msg(msg)
-        ns = convert.seconds_to_ns(t)
-        if ns > self._done_ns:
-            self._qdd[ns] = (t, qdd)
-            self._try_solve(ns)
+        with self.splits.section("callback"):
+            with self.splits.section("convert"):
+                t, qdd = convert.stamped_array_from_msg(msg)
+                ns = convert.seconds_to_ns(t)
+            if ns > self._done_ns:
+                self._qdd[ns] = (t, qdd)
+                self._try_solve(ns)
 
     def _try_solve(self, ns: int) -> None:
         if ns not in self._q or ns not in self._qdd:
@@ -121,23 +128,42 @@ class HydroNode(Node):
         for pending in (self._q, self._qdd):  # drop older unpaired replays
             for old in [k for k in pending if k <= ns]:
                 del pending[old]
-        state = ChainState(t, q, qd, qdd, qdd.copy(), np.zeros_like(q))
-        kin = self.chain.kinematics(state)
-        with self.step_timer:
-            loads = self.water.step(kin)
+        sp = self.splits
+        with sp.section("physics"):
+            state = ChainState(t, q, qd, qdd, qdd.copy(), np.zeros_like(q))
+            kin = self.chain.kinematics(state)
+            with self.step_timer:
+                loads = self.water.step(kin)
+        sp.step()
         self.steps += 1
         a = loads.added_mass_acceleration if loads.added_mass_acceleration is not None else qdd
-        self._pub_added.publish(convert.added_mass_msg(t, loads.added_mass, a))
-        self._pub_torques.publish(convert.joint_state_msg(ns, effort=loads.joint_torques))
+        with sp.section("build"):
+            added = convert.added_mass_msg(t, loads.added_mass, a)
+            torques = convert.joint_state_msg(ns, effort=loads.joint_torques)
+        with sp.section("publish"):
+            self._pub_added.publish(added)
+            self._pub_torques.publish(torques)
         for i, pub in enumerate(self._pub_links):
-            pub.publish(convert.wrench_msg(ns, loads.link_forces[i], loads.link_moments[i]))
+            with sp.section("build"):
+                link = convert.wrench_msg(ns, loads.link_forces[i], loads.link_moments[i])
+            with sp.section("publish"):
+                pub.publish(link)
         if ns - self._marker_ns >= self._marker_period_ns:
             self._marker_ns = ns
             self._publish_markers(ns, kin)
         # Last: whoever sees the wrench of state k knows that all of step k is published.
-        self._pub_wrench.publish(convert.wrench_msg(ns, loads.force, loads.moment))
+        with sp.section("build"):
+            wrench = convert.wrench_msg(ns, loads.force, loads.moment)
+        with sp.section("publish"):
+            self._pub_wrench.publish(wrench)
 
     def _publish_markers(self, ns: int, kin: LinkKinematics) -> None:
+        with self.splits.section("build"):
+            msg = self._markers_msg(ns, kin)
+        with self.splits.section("publish"):
+            self._pub_markers.publish(msg)
+
+    def _markers_msg(self, ns: int, kin: LinkKinematics) -> MarkerArray:
         msg = convert.line_markers_msg(ns, {"tail": tail_segments(kin)})
         t = self.topics
         q_ref = 0.5 * self.rho * t.markers_reference_speed_m_s**2
@@ -152,7 +178,7 @@ class HydroNode(Node):
                 msg.markers.append(
                     convert.triangle_marker(ns, name, len(msg.markers), quads, colors)
                 )
-        self._pub_markers.publish(msg)
+        return msg
 
 
 def main(args: Sequence[str] | None = None, cfg: TwinConfig | None = None) -> int:

@@ -37,6 +37,8 @@ class NodeStatus:
         physics_calls, physics_first_s, physics_rest_s: the physics timing the node
             reported (:mod:`fishtail_twin.ros.timing`): calls, the first call's time and
             the total of the others, s (None: not reported).
+        splits: where its time went since its first step (:mod:`fishtail_twin.ros.splits`;
+            None: not reported).
     """
 
     name: str
@@ -47,6 +49,7 @@ class NodeStatus:
     physics_calls: int | None = None
     physics_first_s: float | None = None
     physics_rest_s: float | None = None
+    splits: dict[str, float] | None = None
 
 
 def log_tail(path: str, n: int = 15) -> list[str]:

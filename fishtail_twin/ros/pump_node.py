@@ -30,6 +30,7 @@ from fishtail_twin.ros import convert, topics
 from fishtail_twin.ros.command_report import CommandCounts
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.spin import run_node
+from fishtail_twin.ros.splits import Splits
 
 __all__ = ["PumpNode", "main"]
 
@@ -44,6 +45,7 @@ class PumpNode(Node):
         self.pump = Pump(self.params.config)
         self._last_ns = -1
         self.commands = CommandCounts()
+        self.splits = Splits()  # where the time per step goes (bench `ros`)
         self._pub = topics.publisher(self, self.topics.pressure)
         topics.subscription(self, self.topics.clock, self._on_clock)
         topics.subscription(self, self.topics.pressure_command, self._on_command)
@@ -53,12 +55,20 @@ class PumpNode(Node):
         self.get_logger().info(f"pump parameters changed: {changes}")
 
     def _on_clock(self, msg: Clock) -> None:
-        ns = convert.time_to_ns(msg.clock)
-        if ns <= self._last_ns:  # a replayed (transient_local) or repeated tick
-            return
-        self._last_ns = ns
-        p = self.pump.advance_to(ns * 1e-9)
-        self._pub.publish(convert.pressure_msg(ns, p))
+        sp = self.splits
+        with sp.section("callback"):
+            with sp.section("convert"):
+                ns = convert.time_to_ns(msg.clock)
+            if ns <= self._last_ns:  # a replayed (transient_local) or repeated tick
+                return
+            self._last_ns = ns
+            with sp.section("physics"):
+                p = self.pump.advance_to(ns * 1e-9)
+            with sp.section("build"):
+                out = convert.pressure_msg(ns, p)
+            with sp.section("publish"):
+                self._pub.publish(out)
+            sp.step()
 
     def _on_command(self, msg: FluidPressure) -> None:
         _, p = convert.pressure_from_msg(msg)

@@ -16,7 +16,7 @@ import time
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
-from fishtail_twin.ros import command_report
+from fishtail_twin.ros import command_report, splits
 
 if TYPE_CHECKING:
     from fishtail_twin.ros.launch_result import LaunchResult
@@ -70,6 +70,10 @@ def report_lines(node: Any) -> list[str]:
     timer = getattr(node, "step_timer", None)
     if timer is not None and timer.times:
         lines.append(timer.line())
+    node_splits = getattr(node, "splits", None)
+    split_line = node_splits.line() if node_splits is not None else None
+    if split_line:
+        lines.append(split_line)
     extra = getattr(node, "report_lines", None)
     if callable(extra):
         lines += list(extra())
@@ -80,9 +84,10 @@ def read_back(result: LaunchResult, name: str, text: str) -> None:
     """Fill node ``name``'s physics timing (and the pump's command counts) of ``result``
     from its report lines in ``text``."""
     found = parse_line(text)
+    st = result.nodes[name]
     if found is not None:
-        st = result.nodes[name]
         st.physics_calls, st.physics_first_s, st.physics_rest_s = found
+    st.splits = splits.parse_line(text)
     if name == "pump":
         counts = command_report.parse_line(text)
         if counts is not None:
