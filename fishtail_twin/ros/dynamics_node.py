@@ -46,7 +46,7 @@ from fishtail_twin.core.chain import Chain
 from fishtail_twin.core.hydro.loads import HydroLoads
 from fishtail_twin.core.twin import CouplingMemory, structure_step
 from fishtail_twin.errors import ConfigError
-from fishtail_twin.ros import convert, topics
+from fishtail_twin.ros import convert, prebuilt, topics
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.registry import TIME_MODES
 from fishtail_twin.ros.spin import run_node
@@ -100,6 +100,11 @@ class DynamicsNode(Node):
         self._pub_poses = topics.publisher(self, t.link_poses)
         self._pub_qdd = topics.publisher(self, t.joint_accelerations)
         self._pub_clock = topics.publisher(self, t.clock)
+        n = self.chain.n
+        self._out_qdd = prebuilt.StampedArrayOut((n,), ["joint"])
+        self._out_js = prebuilt.JointStateOut(n)
+        self._out_poses = prebuilt.PosesOut(n)
+        self._out_clock = prebuilt.ClockOut()
         topics.subscription(self, t.pressure, self._on_pressure)
         topics.subscription(self, t.hydro_joint_torques, self._on_torques)
         topics.subscription(self, t.hydro_added_mass, self._on_added_mass)
@@ -223,22 +228,24 @@ class DynamicsNode(Node):
     def _publish_state(self) -> None:
         ns = self.k * self.dt_ns
         s = self.state
-        # What the next solve waits for goes out first: the hydro inputs, then the clock.
         sp = self.splits
+        self._published_ns = ns
+        # The clock first: the pump's answer p_{k+1} then comes back while the hydro node
+        # solves (one round trip per step on the critical path), then the hydro inputs.
+        self._request_next()
         with sp.section("build"):
-            qdd = convert.stamped_array_msg(s.t, s.qdd, ["joint"])
-            js = convert.joint_state_msg(
-                ns, s.q, s.qd, self.chain.pressure_torque(self.pressure_pa)
-            )
+            qdd = self._out_qdd.fill(s.t, s.qdd)
+            tau_p = self.chain.pressure_torque(self.pressure_pa)
+            js = self._out_js.fill(ns, s.q, s.qd, tau_p)
         with sp.section("publish"):
             self._pub_qdd.publish(qdd)
             self._pub_js.publish(js)
-        self._published_ns = ns
-        self._request_next()
-        with sp.section("build"):
-            poses = convert.link_poses_msg(ns, self.chain.kinematics(s))
-        with sp.section("publish"):
-            self._pub_poses.publish(poses)
+        if topics.wanted(self._pub_poses):  # not part of the handshake
+            with sp.section("build"):
+                kin = self.chain.kinematics(s)
+                poses = self._out_poses.fill(ns, kin.joint_xy, kin.angle)
+            with sp.section("publish"):
+                self._pub_poses.publish(poses)
 
     def _request_next(self) -> None:
         """Publish /clock = t_{k+1} once, if the run limit allows it."""
@@ -247,7 +254,7 @@ class DynamicsNode(Node):
             return
         self._requested_ns = ns1
         with self.splits.section("build"):
-            msg = convert.clock_msg(ns1)
+            msg = self._out_clock.fill(ns1)
         with self.splits.section("publish"):
             self._pub_clock.publish(msg)
 

@@ -43,7 +43,7 @@ from fishtail_twin.core.chain import Chain, ChainState
 from fishtail_twin.core.hydro.loads import HydroModel
 from fishtail_twin.core.kinematics import LinkKinematics
 from fishtail_twin.core.scenario import make_water
-from fishtail_twin.ros import convert, topics
+from fishtail_twin.ros import convert, prebuilt, topics
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.spin import run_node
 from fishtail_twin.ros.splits import Splits
@@ -100,6 +100,11 @@ class HydroNode(Node):
             for i in range(robot.n_links)
         ]
         self._pub_markers = topics.publisher(self, t.hydro_markers)
+        n = robot.n_links
+        self._out_added = prebuilt.StampedArrayOut((n + 1, n), ["row", "col"])
+        self._out_torques = prebuilt.JointStateOut(n)
+        self._out_links = [prebuilt.WrenchOut() for _ in range(n)]
+        self._out_wrench = prebuilt.WrenchOut()
         topics.subscription(self, t.joint_states, self._on_joint_states)
         topics.subscription(self, t.joint_accelerations, self._on_qdd)
 
@@ -138,22 +143,24 @@ class HydroNode(Node):
         self.steps += 1
         a = loads.added_mass_acceleration if loads.added_mass_acceleration is not None else qdd
         with sp.section("build"):
-            added = convert.added_mass_msg(t, loads.added_mass, a)
-            torques = convert.joint_state_msg(ns, effort=loads.joint_torques)
+            added = self._out_added.fill(t, loads.added_mass, a)
+            torques = self._out_torques.fill(ns, effort=loads.joint_torques)
         with sp.section("publish"):
             self._pub_added.publish(added)
             self._pub_torques.publish(torques)
-        for i, pub in enumerate(self._pub_links):
-            with sp.section("build"):
-                link = convert.wrench_msg(ns, loads.link_forces[i], loads.link_moments[i])
-            with sp.section("publish"):
-                pub.publish(link)
+        for i, (pub, out) in enumerate(zip(self._pub_links, self._out_links, strict=True)):
+            if topics.wanted(pub):  # link wrenches and markers are not handshake topics
+                with sp.section("build"):
+                    link = out.fill(ns, loads.link_forces[i], loads.link_moments[i])
+                with sp.section("publish"):
+                    pub.publish(link)
         if ns - self._marker_ns >= self._marker_period_ns:
             self._marker_ns = ns
-            self._publish_markers(ns, kin)
+            if topics.wanted(self._pub_markers):
+                self._publish_markers(ns, kin)
         # Last: whoever sees the wrench of state k knows that all of step k is published.
         with sp.section("build"):
-            wrench = convert.wrench_msg(ns, loads.force, loads.moment)
+            wrench = self._out_wrench.fill(ns, loads.force, loads.moment)
         with sp.section("publish"):
             self._pub_wrench.publish(wrench)
 

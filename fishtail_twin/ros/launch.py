@@ -180,8 +180,9 @@ class TwinLaunch:
         """
         import rclpy
         from rclpy.context import Context
-        from rclpy.executors import SingleThreadedExecutor
         from rclpy.signals import SignalHandlerOptions
+
+        from fishtail_twin.ros.spin import make_executor
 
         t0 = time.monotonic()
         self._latch.__enter__()
@@ -207,7 +208,8 @@ class TwinLaunch:
                 domain_id=self.domain_id,
                 signal_handler_options=SignalHandlerOptions.NO,
             )
-            self._executor = SingleThreadedExecutor(context=self._ctx)
+            # The launcher's collect subscriptions are raw: no EventsExecutor for them.
+            self._executor = make_executor(self._ctx, raw=bool(self.collect))
             if self.composed:
                 self._start_composed()
             self._make_launcher_node()

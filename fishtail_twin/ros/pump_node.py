@@ -26,7 +26,7 @@ from sensor_msgs.msg import FluidPressure
 
 from fishtail_twin.config import PumpConfig, TopicsConfig, TwinConfig, load_config
 from fishtail_twin.core.pump import Pump
-from fishtail_twin.ros import convert, topics
+from fishtail_twin.ros import convert, prebuilt, topics
 from fishtail_twin.ros.command_report import CommandCounts
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.spin import run_node
@@ -47,6 +47,7 @@ class PumpNode(Node):
         self.commands = CommandCounts()
         self.splits = Splits()  # where the time per step goes (bench `ros`)
         self._pub = topics.publisher(self, self.topics.pressure)
+        self._out = prebuilt.PressureOut()
         topics.subscription(self, self.topics.clock, self._on_clock)
         topics.subscription(self, self.topics.pressure_command, self._on_command)
 
@@ -65,7 +66,7 @@ class PumpNode(Node):
             with sp.section("physics"):
                 p = self.pump.advance_to(ns * 1e-9)
             with sp.section("build"):
-                out = convert.pressure_msg(ns, p)
+                out = self._out.fill(ns, p)
             with sp.section("publish"):
                 self._pub.publish(out)
             sp.step()

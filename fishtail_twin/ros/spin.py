@@ -1,7 +1,8 @@
 """The main loop shared by every twin node's ``main``: spin, stop on a signal, flush, exit.
 
-``rclpy.init()`` returns None in Jazzy (no context manager); a SingleThreadedExecutor is
-used because the multi-threaded one was ~10x slower in ping-pong here (docs/toolchain.md §4).
+``rclpy.init()`` returns None in Jazzy (no context manager); a node spins the executor of
+:func:`make_executor` (rclpy's EventsExecutor; the multi-threaded one was ~10x slower in
+ping-pong here, docs/toolchain.md §4).
 
 Nothing published is lost at a clean stop: rclpy's own signal handlers would shut the
 context down at once, so a message published just before SIGINT could still be in flight
@@ -15,14 +16,16 @@ sent, and only then is the node destroyed. A second signal skips the wait.
 from __future__ import annotations
 
 import contextlib
+import os
 import re
 import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
 
 import rclpy
+from rclpy.context import Context
 from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -31,7 +34,18 @@ from fishtail_twin.errors import InputError
 from fishtail_twin.ros.bag.stop import stop_on_signals
 from fishtail_twin.ros.timing import report_lines
 
-__all__ = ["run_node", "flush_publishers", "init_rclpy", "rclpy_session", "FLUSH_TIMEOUT_S"]
+__all__ = [
+    "run_node",
+    "make_executor",
+    "flush_publishers",
+    "init_rclpy",
+    "rclpy_session",
+    "FLUSH_TIMEOUT_S",
+    "EXECUTOR_ENV",
+]
+
+#: Environment variable choosing the executor: ``events`` (default) or ``single``.
+EXECUTOR_ENV = "FISHTAIL_EXECUTOR"
 
 #: Longest wait for acknowledgements at a stop, s (all publishers together). They come
 #: within ~50 ms (the writers' heartbeat period, fastdds_discovery.xml); well under the
@@ -68,6 +82,21 @@ def rclpy_session() -> Iterator[None]:
             rclpy.try_shutdown()
 
 
+def make_executor(context: Context | None = None, raw: bool = False) -> Executor:
+    """The executor a twin process spins: rclpy's ``EventsExecutor`` (C++: the
+    middleware's listeners queue the events, instead of a wait set rebuilt in Python at
+    every spin; it cut the executor's CPU per lockstep step about 3x, BENCHMARKS.md) or,
+    with ``FISHTAIL_EXECUTOR=single`` or ``raw`` (a node with raw subscriptions, which
+    rclpy 7.1.6's EventsExecutor fails on with "SystemError: null argument to internal
+    routine"), the ``SingleThreadedExecutor``. Only ``spin_once`` loops are used:
+    ``EventsExecutor.spin()`` hangs here (docs/toolchain.md §4)."""
+    if raw or os.environ.get(EXECUTOR_ENV, "events") == "single":
+        return SingleThreadedExecutor(context=context)
+    from rclpy.experimental import EventsExecutor
+
+    return EventsExecutor(context=context)
+
+
 def flush_publishers(node: Node, timeout_s: float = FLUSH_TIMEOUT_S) -> bool:
     """Wait until every reliable publisher of ``node`` has its messages acknowledged by
     every matched subscriber (at most ``timeout_s`` in all); True if all were."""
@@ -98,7 +127,7 @@ def run_node(make: Callable[[], Node], args: Sequence[str] | None = None) -> int
     try:
         with stop_on_signals() as stop:
             node = make()
-            executor = SingleThreadedExecutor()
+            executor = make_executor()
             executor.add_node(node)
             while not stop.is_set() and rclpy.ok():
                 executor.spin_once(timeout_sec=0.1)

@@ -15,7 +15,7 @@ from rclpy.subscription import Subscription
 
 from fishtail_twin.config import TopicSpec
 
-__all__ = ["message_class", "qos_profile", "publisher", "subscription"]
+__all__ = ["message_class", "qos_profile", "publisher", "subscription", "wanted"]
 
 
 def message_class(spec: TopicSpec) -> type:
@@ -63,3 +63,13 @@ def subscription(
         qos_profile(spec),
         event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
     )
+
+
+def wanted(pub: Publisher) -> bool:
+    """Whether a subscription is matched to ``pub``. The twin builds and publishes its
+    outputs that are not part of the lockstep handshake (link poses, link wrenches,
+    markers) only then; a subscriber that comes later gets them from its match on
+    (transient_local keeps only what was published). The launcher starts sim time once
+    the recorder subscribes to every topic, so a recording holds every step.
+    """
+    return bool(pub.get_subscription_count())
