@@ -22,6 +22,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from benchmarks._ros_realtime import HEAD as REALTIME_HEAD
+from benchmarks._ros_realtime import realtime_rows
 from benchmarks._ros_splits import TABLE_HEAD, Run, measure, table
 from fishtail_twin.config import config_variant, load_config
 from fishtail_twin.core.scenario import make_water
@@ -50,6 +52,9 @@ def run(quick: bool = False) -> str:
     failed: list[str] = []
     bare_rows: list[str] = []
     runs: dict[str, tuple[Run, Run, Run]] = {}
+    profiled: tuple[Run, Run] | None = None
+    realtime: list[tuple[str, bool]] = []
+    realtime_s = 10.0 if quick else 60.0
     with tempfile.TemporaryDirectory(prefix="fishtail_bench_ros_") as tmp:
         work = Path(tmp)
         for model in ("panel", "standin"):
@@ -66,6 +71,12 @@ def run(quick: bool = False) -> str:
                 continue
             rows.append((model, dt, off, launched, composed))
             runs[model] = (launched, composed, bare)
+            if model == "standin":  # the sections cost 20-40 us a step: runs of their own
+                profiled = (
+                    measure(config, duration, True, record=work / "bag_prof", domain_id=domain),
+                    measure(config, duration, True, composed=True, domain_id=domain),
+                )
+            realtime.append(realtime_rows(config, model, realtime_s, domain))
             bare_rows.append(
                 f"- {model}: 3 node processes without the recorder: {bare.wall * 1e3:.2f} ms/step, "
                 f"RTF {bare.rtf:.2f}, messaging {1 - bare.physics / bare.wall:.0%}, "
@@ -91,8 +102,16 @@ def run(quick: bool = False) -> str:
             f"{c_rtf:.2f} | {c_phys * 1e3:.2f} | {1 - c_phys / c_step:.0%} |"
         )
     lines += ["", *bare_rows] if bare_rows else []
-    lines += _targets(runs)
-    lines += _split_section(runs)
+    lines += _targets(runs, realtime)
+    lines += _split_section(profiled)
+    lines += [
+        "",
+        f"**Real-time mode**, {realtime_s:g} s, launched (3 node processes + the recorder), "
+        "panel and stand-in water:",
+        "",
+        *REALTIME_HEAD,
+        *(row for row, _ in realtime),
+    ]
     lines += ["", *failed] if failed else []
     lines += [
         "",
@@ -110,7 +129,7 @@ def _met(ok: bool) -> str:
     return "met" if ok else "**not met**"
 
 
-def _targets(runs: dict[str, tuple[Run, Run, Run]]) -> list[str]:
+def _targets(runs: dict[str, tuple[Run, Run, Run]], realtime: list[tuple[str, bool]]) -> list[str]:
     """The issue-10 targets that this suite measures, with their measured values."""
     out = ["", "| target (issue 10) | measured | |", "|---|---|---|"]
     if "panel" in runs:
@@ -132,24 +151,35 @@ def _targets(runs: dict[str, tuple[Run, Run, Run]]) -> list[str]:
             f"| ROS per step, composed (stand-in) <= 0.5 ms | "
             f"{composed.overhead * 1e3:.2f} ms | {_met(composed.overhead <= 0.5e-3)} |"
         )
+    if realtime:
+        row, ok = realtime[0]
+        cells = row.split("|")
+        out.append(
+            f"| real time, default water: largest lag < 1 step, no report | "
+            f"{cells[4].strip()} ms, {cells[6].strip()} + {cells[8].strip()} reports "
+            f"| {_met(ok)} |"
+        )
     return out
 
 
-def _split_section(runs: dict[str, tuple[Run, Run, Run]]) -> list[str]:
+def _split_section(profiled: tuple[Run, Run] | None) -> list[str]:
     """Where the ROS time per step goes (the stand-in runs, whose physics is ~0.6 ms)."""
-    if "standin" not in runs:
+    if profiled is None:
         return []
-    launched, composed, _ = runs["standin"]
+    launched, composed = profiled
     return [
         "",
-        "**Where the time per step goes** (stand-in water; ms per lockstep step, same runs "
-        "as the table above). Sections are wall time inside the nodes' callbacks "
+        "**Where the time per step goes** (stand-in water; ms per lockstep step; two more "
+        "runs with the sections switched on, FISHTAIL_SPLITS=1, which costs some 20-40 us a "
+        "step). Sections are wall time inside the nodes' callbacks "
         "(fishtail_twin/ros/splits.py): physics = the core calls; convert in = message to "
         "arrays; build msgs = arrays to messages (incl. the kinematics of the poses); "
         "publish = the rclpy publish calls (serialization and the hand-over to Fast DDS); "
         "executor = the node's main-thread CPU outside its callbacks (waits, takes, "
         "deserialization); middleware threads = its other threads' CPU (Fast DDS). "
-        "'ROS' = wall time per step minus the physics.",
+        "Physics and sections are CPU time, 'all, per step' wall time: 'ROS' = wall time "
+        "per step minus the physics (the nodes' wall-clock timers); on a loaded machine "
+        "the CPU total is the steadier number.",
         "",
         *TABLE_HEAD,
         *table("launched", launched),

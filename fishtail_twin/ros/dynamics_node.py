@@ -21,16 +21,18 @@ launcher (nodes started by hand, e.g. on several machines), ``-p run_until_s:=60
 up later still get the step in flight.
 
 ``time_mode`` (node parameter, ``lockstep`` default): ``realtime`` paces step 1 so that t_k is
-published no earlier than t_k after the start on the wall clock (steady clock); when the
-twin cannot keep up it logs the measured lag, at most once a second. In both modes
-``/clock`` announces the step being computed, so it leads the last published state by one
-step (dt).
+published no earlier than t_k after the start on the wall clock (steady clock). Only a
+lag that lasts is logged (:class:`~fishtail_twin.ros.pacing.LagMonitor`: more than one step
+late for 0.5 s without catching up, or still late at the end of the run), with the amount,
+at most once a second; the largest lag and the count of reports are in the node's
+end-of-run report. In both modes ``/clock`` announces the step being computed, so it
+leads the last published state by one step (dt); it goes out first, so that the pump's
+answer travels while the hydro node solves.
 """
 
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Sequence
 from typing import Any
 
@@ -47,6 +49,7 @@ from fishtail_twin.core.hydro.loads import HydroLoads
 from fishtail_twin.core.twin import CouplingMemory, structure_step
 from fishtail_twin.errors import ConfigError
 from fishtail_twin.ros import convert, prebuilt, topics
+from fishtail_twin.ros.pacing import LagMonitor
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.registry import TIME_MODES
 from fishtail_twin.ros.spin import run_node
@@ -87,10 +90,8 @@ class DynamicsNode(Node):
         self._torques: dict[int, np.ndarray] = {}
         self._added: dict[float, tuple[np.ndarray, np.ndarray | None]] = {}
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self._wall0 = 0.0
+        self.pacing = LagMonitor(threshold_s=self.dt)  # real time: due times and lag
         self._pace_timer: Any = None  # rclpy Timer of the real-time pacing, when armed
-        self._last_lag_log = -1e9
-        self.max_lag_s = 0.0
         self._published_ns = -1  # stamp of the last state published
         self.step_timer = StepTimer()  # wall time of each structure step
         self.splits = Splits()  # where the time per step goes (bench `ros`)
@@ -134,11 +135,11 @@ class DynamicsNode(Node):
             convert.seconds_to_ns(run_until_s) if math.isfinite(run_until_s) else 2**62
         )
         if first:
-            self._wall0 = time.monotonic()
+            self.pacing.start(0.0)
             self._publish_state()
         elif self._published_ns == self.k * self.dt_ns and self._requested_ns <= self._published_ns:
             # Resuming from a pause: real time restarts from here (a pause is not lag).
-            self._wall0 = time.monotonic() - self.k * self.dt
+            self.pacing.start(self.k * self.dt)
             self._request_next()
 
     def _on_pressure(self, msg: FluidPressure) -> None:
@@ -200,30 +201,31 @@ class DynamicsNode(Node):
 
     def _pace(self) -> None:
         """Real time: publish state_k at wall time t_k after the start, or now if late."""
-        due = self._wall0 + self.k * self.dt
-        lag = time.monotonic() - due
-        if lag < 0.0:
-            self._pace_timer = self.create_timer(-lag, self._on_pace, clock=self._steady)
+        wait = self.pacing.wait_s(self.k * self.dt)
+        if wait > 0.0:
+            self._pace_timer = self.create_timer(wait, self._on_pace, clock=self._steady)
             return
-        self.max_lag_s = max(self.max_lag_s, lag)
-        now = time.monotonic()
-        if lag > self.dt and now - self._last_lag_log >= 1.0:
-            self._last_lag_log = now
-            self.get_logger().warning(
-                f"real-time mode is behind the wall clock by {lag:.3f} s at t = "
-                f"{self.state.t:.3f} s (real-time factor {self.state.t / (now - self._wall0):.2f})"
-            )
+        self._publish_paced()
+
+    def _publish_paced(self) -> None:
+        t = self.k * self.dt
+        report = self.pacing.observe(t)
         self._publish_state()
+        if (self.k + 1) * self.dt_ns > (self.run_until_ns or 0):  # the run's last state
+            report = self.pacing.finish(t) or report
+        if report:
+            self.get_logger().warning(report)
+
+    def report_lines(self) -> list[str]:
+        """The end-of-run report (:func:`fishtail_twin.ros.spin.run_node` prints it)."""
+        return [self.pacing.stats.line()] if self.mode == "realtime" else []
 
     def _on_pace(self) -> None:
         with self.splits.section("callback"):
-            self._on_pace_()
-
-    def _on_pace_(self) -> None:
-        if self._pace_timer is not None:
-            self.destroy_timer(self._pace_timer)
-            self._pace_timer = None
-        self._publish_state()
+            if self._pace_timer is not None:
+                self.destroy_timer(self._pace_timer)
+                self._pace_timer = None
+            self._publish_paced()
 
     def _publish_state(self) -> None:
         ns = self.k * self.dt_ns

@@ -40,6 +40,7 @@ from fishtail_twin.errors import InputError, SimulationError
 from fishtail_twin.ros.env import ros_environment
 from fishtail_twin.ros.launch_logs import LaunchLogs
 from fishtail_twin.ros.launch_result import LaunchResult
+from fishtail_twin.ros.pacing import LagMonitor
 from fishtail_twin.ros.processes import NodeProcesses, NodeStatus, SignalLatch, log_tail
 from fishtail_twin.ros.registry import TIME_MODES, TWIN_NODES, params_files
 from fishtail_twin.ros.timing import physics_split, read_back, report_lines
@@ -141,7 +142,9 @@ class TwinLaunch:
         self._param_clients: dict[str, Any] = {}  # set_parameters: node name -> client
         self._done_ns: int = -1  # the launcher node's progress, once it is gone
         self._done_thrust: list[tuple[int, float]] = []
-        self._lag_warned = -1e9
+        # Real time, as the launcher sees it (the wrench of a step comes one hydro solve
+        # after the state): a lag over two steps that lasts is reported.
+        self._lag = LagMonitor(threshold_s=2.0 * self.cfg.chain.dt_s)
         self._latch = SignalLatch()
         self._t_run0 = 0.0
         self._t_paused = 0.0
@@ -309,6 +312,7 @@ class TwinLaunch:
             self._t_run0 = time.monotonic()
         else:  # a pause between two run_until calls counts neither as run time nor as lag
             self._t_run0 += time.monotonic() - self._t_paused
+        self._lag.anchor = self._t_run0
         self._node.run_pub.publish(Float64(data=target_ns * 1e-9))
         last_seen, last_change = self._last_ns, time.monotonic()
         end = last_change
@@ -332,6 +336,8 @@ class TwinLaunch:
                 break
             if self._last_ns >= target_ns:
                 end = time.monotonic()  # the drain below is not run time
+                if self.mode == "realtime":
+                    self._warn_lag(self._lag.finish(self._last_ns * 1e-9))
                 self._drain()
                 break
         self._t_paused = end if self._last_ns >= target_ns else time.monotonic()
@@ -339,19 +345,16 @@ class TwinLaunch:
         return self.result
 
     def _check_lag(self, now: float) -> None:
-        """Real time: how far sim time is behind the wall clock; warn at most once a second."""
-        lag = (now - self._t_run0) - self._last_ns * 1e-9
-        self.result.max_lag_s = max(self.result.max_lag_s, lag)
-        if lag > 2.0 * self.cfg.chain.dt_s and now - self._lag_warned >= 1.0:
-            self._lag_warned = now
+        """Real time: how far sim time is behind the wall clock; warn when it lasts."""
+        self._warn_lag(self._lag.observe(self._last_ns * 1e-9))
+        self.result.max_lag_s = self._lag.stats.max_lag_s
+        self.result.lag_reports = self._lag.stats.reports
+
+    def _warn_lag(self, report: str | None) -> None:
+        if report is not None:
+            self.result.lag_reports = self._lag.stats.reports
             if self.echo:
-                print(
-                    f"fishtail-twin launch: warning: real-time mode is {lag:.3f} s behind the "
-                    f"wall clock at t = {self._last_ns * 1e-9:.2f} s "
-                    "(the physics is too slow)",
-                    file=sys.stderr,
-                    flush=True,
-                )
+                print(f"fishtail-twin launch: warning: {report}", file=sys.stderr, flush=True)
 
     def _drain(self) -> None:
         """Take what the collect subscriptions still have in flight: spin until two

@@ -39,8 +39,15 @@ class LaunchResult:
     ok: bool = True
     failed_node: str | None = None
     interrupted: bool = False
-    #: real-time mode: largest lag of sim time behind the wall clock seen, s.
+    #: real-time mode: largest lag of sim time behind the wall clock seen by the launcher
+    #: (at each step's wrench, one hydro solve after the state), s; and the lag reports
+    #: it printed (only a lag that lasts is reported, :mod:`fishtail_twin.ros.pacing`).
     max_lag_s: float = 0.0
+    lag_reports: int = 0
+    #: real-time mode: the dynamics node's own account (the lag of each state it
+    #: published behind its due time): ``max_lag_s``, ``late_steps``, ``reports``; None
+    #: until it has reported (after stop).
+    pacing: dict[str, float] | None = None
     #: mean water-model call + structure step, as the nodes timed them (first call
     #: excluded), s per step; and 1 - that / (wall time per step): the share of the step
     #: spent in messaging (lockstep only). None until the nodes have reported (after stop).

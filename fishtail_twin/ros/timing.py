@@ -21,7 +21,14 @@ from fishtail_twin.ros import command_report, splits
 if TYPE_CHECKING:
     from fishtail_twin.ros.launch_result import LaunchResult
 
-__all__ = ["StepTimer", "parse_line", "report_lines", "read_back", "physics_split"]
+__all__ = [
+    "StepTimer",
+    "parse_line",
+    "parse_pacing",
+    "report_lines",
+    "read_back",
+    "physics_split",
+]
 
 _LINE = re.compile(r"physics: (\d+) calls, first ([0-9.e+-]+) s, rest ([0-9.e+-]+) s")
 
@@ -80,6 +87,21 @@ def report_lines(node: Any) -> list[str]:
     return lines
 
 
+_PACING = re.compile(
+    r"real time: largest lag ([0-9.e+-]+) s, (\d+) steps late by more than the threshold, "
+    r"(\d+) lag reports"
+)
+
+
+def parse_pacing(text: str) -> dict[str, float] | None:
+    """The dynamics node's real-time account (:meth:`fishtail_twin.ros.pacing.LagStats.line`) in ``text``."""
+    found = _PACING.findall(text)
+    if not found:
+        return None
+    lag, late, reports = found[-1]
+    return {"max_lag_s": float(lag), "late_steps": int(late), "reports": int(reports)}
+
+
 def read_back(result: LaunchResult, name: str, text: str) -> None:
     """Fill node ``name``'s physics timing (and the pump's command counts) of ``result``
     from its report lines in ``text``."""
@@ -88,6 +110,8 @@ def read_back(result: LaunchResult, name: str, text: str) -> None:
     if found is not None:
         st.physics_calls, st.physics_first_s, st.physics_rest_s = found
     st.splits = splits.parse_line(text)
+    if name == "dynamics":
+        result.pacing = parse_pacing(text)
     if name == "pump":
         counts = command_report.parse_line(text)
         if counts is not None:

@@ -1,7 +1,7 @@
 """Load: a real-time run of the panel-method twin while CPU hogs compete for the cores.
 
 It must report its lag honestly (the largest lag it reports covers how far the run fell
-behind the wall clock, and it warned while behind) and lose no message (the recording
+behind the wall clock, and it warned when it stayed behind) and lose no message (the recording
 holds exactly what the handshake published, ros/expected.py). Nothing here asserts a
 speed: whether and how much the twin falls behind depends on the machine.
 """
@@ -36,11 +36,13 @@ def test_realtime_under_cpu_hogs_reports_lag_and_loses_nothing(tmp_path, capfd):
     assert result.ok, result.message
     err = capfd.readouterr().err
     # Honest lag: at the last step the run was (wall - sim) behind; the reported maximum
-    # covers it, and while it was more than two steps behind the launcher said so.
+    # covers it, and a run still more than two steps behind at its end said so (a lag
+    # that is caught up within 0.5 s is measured but not reported, ros/pacing.py).
     behind = result.wall_time_s - result.sim_time_s
     assert result.max_lag_s >= behind - 2 * cfg.chain.dt_s
-    if result.max_lag_s > 2 * cfg.chain.dt_s:
+    if behind > 2 * cfg.chain.dt_s:
         assert "behind the wall clock" in err
+        assert result.lag_reports >= 1
     # Nothing lost: the recording holds every message of every step.
     counts = {name: t.count for name, t in BagReader(tmp_path / "bag").topics().items()}
     assert counts == expected_counts(cfg, result.steps)
