@@ -211,8 +211,7 @@ class TwinLaunch:
                 domain_id=self.domain_id,
                 signal_handler_options=SignalHandlerOptions.NO,
             )
-            # The launcher's collect subscriptions are raw: no EventsExecutor for them.
-            self._executor = make_executor(self._ctx, raw=bool(self.collect))
+            self._executor = make_executor(self._ctx)
             if self.composed:
                 self._start_composed()
             self._make_launcher_node()

@@ -49,7 +49,7 @@ from typing import Any, TypedDict
 
 import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
@@ -61,7 +61,7 @@ from fishtail_twin.ros.bag.qos import from_rclpy, to_rclpy
 from fishtail_twin.ros.bag.stop import stop_on_signals
 from fishtail_twin.ros.bag.writer import BagWriter
 from fishtail_twin.ros.params import ConfigParameters
-from fishtail_twin.ros.spin import rclpy_session
+from fishtail_twin.ros.spin import make_executor, rclpy_session
 
 __all__ = [
     "Recorder",
@@ -250,7 +250,7 @@ def spin_recorder(
     arriving after the stop are not waited for), and not at all once ``stop`` is set a
     second time (a second Ctrl-C).
     """
-    executor = SingleThreadedExecutor(context=node.context)
+    executor = make_executor(node.context, message_info=True)  # its callbacks take it
     executor.add_node(node)
     deadline = None if duration_s is None else time.monotonic() + duration_s
     try:

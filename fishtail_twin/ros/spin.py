@@ -82,15 +82,16 @@ def rclpy_session() -> Iterator[None]:
             rclpy.try_shutdown()
 
 
-def make_executor(context: Context | None = None, raw: bool = False) -> Executor:
+def make_executor(context: Context | None = None, message_info: bool = False) -> Executor:
     """The executor a twin process spins: rclpy's ``EventsExecutor`` (C++: the
     middleware's listeners queue the events, instead of a wait set rebuilt in Python at
     every spin; it cut the executor's CPU per lockstep step about 3x, BENCHMARKS.md) or,
-    with ``FISHTAIL_EXECUTOR=single`` or ``raw`` (a node with raw subscriptions, which
-    rclpy 7.1.6's EventsExecutor fails on with "SystemError: null argument to internal
-    routine"), the ``SingleThreadedExecutor``. Only ``spin_once`` loops are used:
-    ``EventsExecutor.spin()`` hangs here (docs/toolchain.md §4)."""
-    if raw or os.environ.get(EXECUTOR_ENV, "events") == "single":
+    with ``FISHTAIL_EXECUTOR=single`` or ``message_info`` (a node with subscription
+    callbacks that take the message info, which rclpy 7.1.6's EventsExecutor fails on
+    with "SystemError: null argument to internal routine": the recorder), the
+    ``SingleThreadedExecutor``. Only ``spin_once`` loops are used: ``EventsExecutor.spin()``
+    hangs here (docs/toolchain.md §4)."""
+    if message_info or os.environ.get(EXECUTOR_ENV, "events") == "single":
         return SingleThreadedExecutor(context=context)
     from rclpy.experimental import EventsExecutor
 

@@ -94,7 +94,8 @@ _PACING = re.compile(
 
 
 def parse_pacing(text: str) -> dict[str, float] | None:
-    """The dynamics node's real-time account (:meth:`fishtail_twin.ros.pacing.LagStats.line`) in ``text``."""
+    """The dynamics node's real-time account in ``text``
+    (:meth:`fishtail_twin.ros.pacing.LagStats.line`)."""
     found = _PACING.findall(text)
     if not found:
         return None
