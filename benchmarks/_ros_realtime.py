@@ -20,13 +20,13 @@ HEAD = [
 ]
 
 
-def realtime_rows(config: Path, model: str, duration: float, domain: int) -> tuple[str, bool]:
-    """One launched real-time run (3 node processes + the recorder): its table row, and
-    whether it met the target (largest lag < one step, nothing reported)."""
+def realtime_rows(config: Path, model: str, duration: float, domain: int) -> tuple[str, bool, str]:
+    """One launched real-time run (3 node processes + the recorder): its table row,
+    whether it met the target (largest lag < one step, nothing reported), and a summary."""
     bag = Path(config).parent / f"bag_realtime_{model}"
     r = launch_twin(config, duration, mode="realtime", record=bag, domain_id=domain, echo=False)
     if not r.ok:
-        return f"| {model} | not measured: {r.message} | | | | | | |", False
+        return f"| {model} | not measured: {r.message} | | | | | | |", False, "not measured"
     p = r.pacing or {}
     node_lag = float(p.get("max_lag_s", float("nan")))
     node_reports = int(p.get("reports", -1))
@@ -37,4 +37,5 @@ def realtime_rows(config: Path, model: str, duration: float, domain: int) -> tup
         f"{int(p.get('late_steps', -1))} | {node_reports} | {r.max_lag_s * 1e3:.1f} | "
         f"{r.lag_reports} |"
     )
-    return row, ok
+    summary = f"{node_lag * 1e3:.1f} ms, {node_reports} + {r.lag_reports} reports"
+    return row, ok, summary

@@ -42,6 +42,20 @@ class Run:
         """ROS cost per step: wall time per step minus the physics, s."""
         return self.wall - self.physics
 
+    @property
+    def cpu_total(self) -> float:
+        """CPU of every process of the run per step (composed: one process), s."""
+        nodes = 0.0 if self.composed else sum(sp["process"] for sp in self.nodes.values())
+        return nodes + sum(process for _, process in self.others.values())
+
+    @property
+    def overhead_cpu(self) -> float | None:
+        """ROS CPU per step: all processes' CPU minus the physics sections' CPU, s (None
+        without sections). Unlike the wall time it does not grow with the machine's load."""
+        if not all("physics" in sp for sp in self.nodes.values()) or not self.nodes:
+            return None
+        return self.cpu_total - sum(sp["physics"] for sp in self.nodes.values())
+
 
 def measure(config: Path, duration: float, profile: bool = False, **kw: Any) -> Run:
     """Launch, warm up 0.2 s, run ``duration`` s more; see the module docstring.
@@ -125,7 +139,6 @@ def table(label: str, run: Run) -> list[str]:
     process, so their executor and middleware columns are the process's, shown once.
     """
     rows = []
-    total = 0.0
     sections = ("physics", "convert", "build", "publish")
     callbacks_sum = 0.0
     for name, sp in run.nodes.items():
@@ -139,15 +152,15 @@ def table(label: str, run: Run) -> list[str]:
         else:
             executor = sp["thread"] - sp["callback"]
             cells += [_ms(executor), _ms(sp["process"] - sp["thread"]), _ms(sp["process"])]
-            total += sp["process"]
         rows.append(f"| {label} | {name} | " + " | ".join(cells) + " |")
     for name, (thread, process) in run.others.items():
         executor = thread - (callbacks_sum if run.composed else 0.0)
         cells = ["-"] * 5 + [_ms(executor), _ms(process - thread), _ms(process)]
         rows.append(f"| {label} | {name} | " + " | ".join(cells) + " |")
-        total += process
+    cpu = run.overhead_cpu
     rows.append(
         f"| {label} | **all, per step** | wall {_ms(run.wall)} | physics {_ms(run.physics)} "
-        f"| **ROS {_ms(run.overhead)}** | RTF {run.rtf:.2f} | | | | {_ms(total)} |"
+        f"| **ROS {_ms(run.overhead)}** | RTF {run.rtf:.2f} | | | "
+        f"**ROS CPU {'-' if cpu is None else _ms(cpu)}** | {_ms(run.cpu_total)} |"
     )
     return rows

@@ -53,7 +53,7 @@ def run(quick: bool = False) -> str:
     bare_rows: list[str] = []
     runs: dict[str, tuple[Run, Run, Run]] = {}
     profiled: tuple[Run, Run] | None = None
-    realtime: list[tuple[str, bool]] = []
+    realtime: list[tuple[str, bool, str]] = []
     realtime_s = 10.0 if quick else 60.0
     with tempfile.TemporaryDirectory(prefix="fishtail_bench_ros_") as tmp:
         work = Path(tmp)
@@ -102,7 +102,7 @@ def run(quick: bool = False) -> str:
             f"{c_rtf:.2f} | {c_phys * 1e3:.2f} | {1 - c_phys / c_step:.0%} |"
         )
     lines += ["", *bare_rows] if bare_rows else []
-    lines += _targets(runs, realtime)
+    lines += _targets(runs, realtime, profiled)
     lines += _split_section(profiled)
     lines += [
         "",
@@ -110,7 +110,7 @@ def run(quick: bool = False) -> str:
         "panel and stand-in water:",
         "",
         *REALTIME_HEAD,
-        *(row for row, _ in realtime),
+        *(row for row, _, _ in realtime),
     ]
     lines += ["", *failed] if failed else []
     lines += [
@@ -129,37 +129,39 @@ def _met(ok: bool) -> str:
     return "met" if ok else "**not met**"
 
 
-def _targets(runs: dict[str, tuple[Run, Run, Run]], realtime: list[tuple[str, bool]]) -> list[str]:
+def _targets(
+    runs: dict[str, tuple[Run, Run, Run]],
+    realtime: list[tuple[str, bool, str]],
+    profiled: tuple[Run, Run] | None,
+) -> list[str]:
     """The issue-10 targets that this suite measures, with their measured values."""
-    out = ["", "| target (issue 10) | measured | |", "|---|---|---|"]
+    rows: list[tuple[str, str, bool]] = []
     if "panel" in runs:
         launched, composed, _ = runs["panel"]
-        out.append(
-            f"| launched (3 procs + recorder) >= 3x real time | {launched.rtf:.2f}x "
-            f"| {_met(launched.rtf >= 3)} |"
-        )
-        out.append(
-            f"| composed >= 3.5x real time | {composed.rtf:.2f}x | {_met(composed.rtf >= 3.5)} |"
-        )
+        rows += [
+            ("launched (3 procs + recorder) >= 3x real time", f"{launched.rtf:.2f}x",
+             launched.rtf >= 3),
+            ("composed >= 3.5x real time", f"{composed.rtf:.2f}x", composed.rtf >= 3.5),
+        ]  # fmt: skip
     if "standin" in runs:
         launched, composed, _ = runs["standin"]
-        out.append(
-            f"| ROS per step, launched (stand-in) <= 1.0 ms | "
-            f"{launched.overhead * 1e3:.2f} ms | {_met(launched.overhead <= 1e-3)} |"
-        )
-        out.append(
-            f"| ROS per step, composed (stand-in) <= 0.5 ms | "
-            f"{composed.overhead * 1e3:.2f} ms | {_met(composed.overhead <= 0.5e-3)} |"
-        )
-    if realtime:
-        row, ok = realtime[0]
-        cells = row.split("|")
-        out.append(
-            f"| real time, default water: largest lag < 1 step, no report | "
-            f"{cells[4].strip()} ms, {cells[6].strip()} + {cells[8].strip()} reports "
-            f"| {_met(ok)} |"
-        )
-    return out
+        rows += [
+            ("ROS per step, launched (stand-in) <= 1.0 ms", f"{launched.overhead * 1e3:.2f} ms",
+             launched.overhead <= 1e-3),
+            ("ROS per step, composed (stand-in) <= 0.5 ms", f"{composed.overhead * 1e3:.2f} ms",
+             composed.overhead <= 0.5e-3),
+        ]  # fmt: skip
+    for run, limit in zip(profiled or (), (1e-3, 0.5e-3), strict=False):
+        cpu = run.overhead_cpu
+        if cpu is not None:  # a proxy of the wall-time target that load does not inflate
+            what = "composed" if run.composed else "launched"
+            rows.append((f"(proxy) ROS CPU per step, {what} (stand-in) <= {limit * 1e3:g} ms",
+                         f"{cpu * 1e3:.2f} ms (all processes)", cpu <= limit))  # fmt: skip
+    if realtime:  # the first row: the default water model
+        _, ok, summary = realtime[0]
+        rows.append(("real time, default water: largest lag < 1 step, no report", summary, ok))
+    head = ["", "| target (issue 10) | measured | |", "|---|---|---|"]
+    return head + [f"| {what} | {value} | {_met(ok)} |" for what, value, ok in rows]
 
 
 def _split_section(profiled: tuple[Run, Run] | None) -> list[str]:
@@ -171,15 +173,15 @@ def _split_section(profiled: tuple[Run, Run] | None) -> list[str]:
         "",
         "**Where the time per step goes** (stand-in water; ms per lockstep step; two more "
         "runs with the sections switched on, FISHTAIL_SPLITS=1, which costs some 20-40 us a "
-        "step). Sections are wall time inside the nodes' callbacks "
+        "step). Sections are the main thread's CPU time inside the nodes' callbacks "
         "(fishtail_twin/ros/splits.py): physics = the core calls; convert in = message to "
         "arrays; build msgs = arrays to messages (incl. the kinematics of the poses); "
         "publish = the rclpy publish calls (serialization and the hand-over to Fast DDS); "
         "executor = the node's main-thread CPU outside its callbacks (waits, takes, "
         "deserialization); middleware threads = its other threads' CPU (Fast DDS). "
-        "Physics and sections are CPU time, 'all, per step' wall time: 'ROS' = wall time "
-        "per step minus the physics (the nodes' wall-clock timers); on a loaded machine "
-        "the CPU total is the steadier number.",
+        "In 'all, per step', wall and physics are wall time (physics: the nodes' own "
+        "timers), 'ROS' = wall - physics; 'ROS CPU' = the CPU of every process minus the "
+        "physics sections' CPU, which a loaded machine does not inflate.",
         "",
         *TABLE_HEAD,
         *table("launched", launched),
