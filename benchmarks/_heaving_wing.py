@@ -231,6 +231,6 @@ def run_ours(case: HeavingWingCase, free_wake: bool) -> Run:
         t=times,
         cl=cl,
         body_elements=mesh.n_panels,
-        wake_elements=int(wake.mu.size),
+        wake_elements=int(wake.mu.size) if wake is not None else 0,
         threads=numba.get_num_threads(),
     )

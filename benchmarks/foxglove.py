@@ -16,6 +16,7 @@ from __future__ import annotations
 import os
 import statistics
 import tempfile
+from functools import partial
 from pathlib import Path
 
 from fishtail_twin.ros.launch import TwinLaunch
@@ -46,6 +47,11 @@ def _bridge_subscribed(twin: TwinLaunch, names: set[str]) -> bool:
         any(i.node_name == "foxglove" for i in twin.node.get_subscriptions_info_by_topic(n))
         for n in names
     )
+
+
+def _bridge_unsubscribed(twin: TwinLaunch, names: set[str]) -> bool:
+    """Whether the bridge node has dropped its subscription on every topic of ``names``."""
+    return not any(_bridge_subscribed(twin, {n}) for n in names)
 
 
 def run(quick: bool = False) -> str:
@@ -83,19 +89,21 @@ def run(quick: bool = False) -> str:
                 cpu[kind].append(c / sim)
 
             measure("no client")
+            url = twin.result.foxglove_url
+            assert url is not None
             for _ in range(rounds):
                 for kind in kinds:
-                    client = FoxgloveClient(twin.result.foxglove_url)
+                    client = FoxgloveClient(url)
                     offered = set(client.got.channels)
                     topics = sorted(offered if kind == "all channels" else layout & offered)
                     client.subscribe(topics)
                     ros = {sources.get(n, n) for n in topics if n.startswith("/fishtail/hydro")}
-                    twin.wait_for(lambda r=ros: _bridge_subscribed(twin, r), 20.0, "subs")
+                    twin.wait_for(partial(_bridge_subscribed, twin, ros), 20.0, "subs")
                     measure(kind)
                     received[kind] += sum(len(v) for v in client.got.messages.values())
                     client.close()
                     twin.wait_for(
-                        lambda r=ros: not any(_bridge_subscribed(twin, {n}) for n in r),
+                        partial(_bridge_unsubscribed, twin, ros),
                         20.0,
                         "the bridge to unsubscribe",
                     )

@@ -60,9 +60,12 @@ class _FileSink:
     def write(self, data: bytes | memoryview) -> int:
         view = memoryview(data)
         total = len(view)
+        fd = self._fd
+        if fd is None:
+            raise BagWriteError(f"{self.path}: write after close")
         while view:
             try:
-                n = os.write(self._fd, view)
+                n = os.write(fd, view)
             except OSError as exc:
                 raise BagWriteError(
                     f"{self.path}: write failed after {self._pos} bytes: {exc.strerror}"
@@ -184,7 +187,7 @@ class BagWriter:
         sink = _FileSink(self.path / name)
         codec = COMPRESSIONS[self.compression]
         writer = Writer(
-            sink,  # file-like: write/tell/flush
+            sink,  # type: ignore[arg-type]  # file-like: write/tell/flush is all mcap uses
             chunk_size=self.chunk_size,
             compression=codec if codec is not None else CompressionType.NONE,
         )
@@ -285,6 +288,7 @@ class BagWriter:
         ):
             self._split()
             f = self._open
+            assert f is not None
         self._guarded(
             f.writer.add_message,
             channel_id=f.channels[topic],

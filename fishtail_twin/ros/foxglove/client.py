@@ -19,9 +19,12 @@ import struct
 import threading
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
-SUBPROTOCOLS = ["foxglove.sdk.v1", "foxglove.websocket.v1"]
+if TYPE_CHECKING:
+    from websockets.typing import Subprotocol
+
+SUBPROTOCOLS = cast("list[Subprotocol]", ["foxglove.sdk.v1", "foxglove.websocket.v1"])
 
 
 __all__ = ["SUBPROTOCOLS", "Received", "FoxgloveClient", "protobuf_decoder", "decoder_from_schema"]

@@ -82,14 +82,20 @@ def _primitive(marker: Any) -> dict[str, list[Any]] | None:
     """``{"lines": [...]}`` or ``{"triangles": [...]}`` for a marker, None if unsupported."""
     points = [Point3(x=p.x, y=p.y, z=p.z) for p in marker.points]
     colors = [_color(c) for c in marker.colors] if len(marker.colors) == len(points) else None
-    common = dict(pose=_pose(marker.pose), points=points, color=_color(marker.color), colors=colors)
+    pose, color = _pose(marker.pose), _color(marker.color)
     if marker.type in _LINE_TYPES:
         line = LinePrimitive(
-            type=_LINE_TYPES[marker.type], thickness=float(marker.scale.x), **common
+            type=_LINE_TYPES[marker.type],
+            thickness=float(marker.scale.x),
+            pose=pose,
+            points=points,
+            color=color,
+            colors=colors,
         )
         return {"lines": [line]}
     if marker.type == _TRIANGLE_LIST:
-        return {"triangles": [TriangleListPrimitive(**common)]}
+        tri = TriangleListPrimitive(pose=pose, points=points, color=color, colors=colors)
+        return {"triangles": [tri]}
     return None
 
 
