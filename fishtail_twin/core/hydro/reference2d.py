@@ -32,6 +32,7 @@ import numpy as np
 from scipy import linalg, optimize, special
 from threadpoolctl import threadpool_limits
 
+from fishtail_twin.core.harmonics import first_harmonic
 from fishtail_twin.core.hydro.shapes import naca4_thickness
 from fishtail_twin.errors import HydroError, InputError
 
@@ -211,18 +212,6 @@ class Section2DRun(_SectionLoads):
     circulation: np.ndarray
 
 
-def _harmonics(t: np.ndarray, x: np.ndarray, omega: float) -> complex:
-    """Least-squares first harmonic X of x ~ a + b t + Re(X e^{i w t}) + 2nd and 3rd.
-
-    The linear trend absorbs the slowly decaying start-up transient (the starting vortex).
-    """
-    cols = [np.ones_like(t), t - t.mean()]
-    for m in (1, 2, 3):
-        cols += [np.cos(m * omega * t), np.sin(m * omega * t)]
-    coef, *_ = np.linalg.lstsq(np.stack(cols, axis=1), x, rcond=None)
-    return complex(coef[2], -coef[3])
-
-
 @dataclass(frozen=True)
 class _Body:
     """Fixed panel data of a section in its body frame (complex x + iy)."""
@@ -376,8 +365,8 @@ def simulate(
     last = slice(n_steps + 1 - steps_per_cycle, n_steps + 1)
     return Section2DRun(
         params=params,
-        cl_hat=_harmonics(t[last], series["cl"][last], omega),
-        cm_hat=_harmonics(t[last], series["cm"][last], omega),
+        cl_hat=first_harmonic(t[last], series["cl"][last], omega, trend=True, overtones=2),
+        cm_hat=first_harmonic(t[last], series["cm"][last], omega, trend=True, overtones=2),
         ct_mean=float(np.mean(series["ct"][last])),
         cp_mean=float(np.mean(series["cpow"][last])),
         t=t[:-1],
