@@ -78,7 +78,7 @@ def test_reports_at_most_once_a_period_and_still_behind_at_the_end(clock):
     reports = run(m, clock, lags)
     times = [m.anchor + k * DT + lags[k] for k, _ in reports]
     assert len(reports) >= 3
-    assert all(b - a >= 1.0 for a, b in zip(times, times[1:]))
+    assert all(b - a >= 1.0 for a, b in zip(times, times[1:], strict=False))
     # A run that ends behind, before the hold time was up, is reported at its end.
     m2 = LagMonitor(DT, hold_s=0.5, clock=clock)
     m2.start(0.0)
