@@ -3,10 +3,12 @@
 Lockstep handshake (one step in flight; every message stamped with sim time; topics from
 ``topics.yaml``, reliable + transient_local so a late match never loses the step in flight):
 
-1. with state_k at t_k it publishes ``joint_accelerations`` (qdd rad/s^2 as a stamped
-   array, exact float t_k in data[0]; see :mod:`fishtail_twin.ros.convert`),
-   ``joint_states`` (q rad, qd rad/s, effort = pressure torque tau_p(p_k) N*m), then, if
-   t_{k+1} <= the run limit, ``/clock`` = t_{k+1}, and last ``link_poses``;
+1. with state_k at t_k it publishes, if t_{k+1} <= the run limit, ``/clock`` = t_{k+1},
+   then ``joint_accelerations`` (qdd rad/s^2 as a stamped array, exact float t_k in
+   data[0]; see :mod:`fishtail_twin.ros.convert`), ``joint_states`` (q rad, qd rad/s,
+   effort = pressure torque tau_p(p_k) N*m), and last ``link_poses`` (only while
+   subscribed, :func:`fishtail_twin.ros.topics.wanted`); the messages are pre-built
+   (:mod:`fishtail_twin.ros.prebuilt`) and refilled each step;
 2. the pump answers the clock with p_{k+1} (stamp t_{k+1}); the hydro node answers the
    joint state with loads_k: ``hydro/joint_torques`` (effort = Q_h, stamp t_k) and
    ``hydro/added_mass`` (M_a, stamped array with t_k);

@@ -9,7 +9,8 @@ publishes, all stamped with that state's sim time:
   reaction in the torques uses (``convert.added_mass_msg``) and ``hydro/joint_torques``
   (JointState, effort = generalized hydro torques Q_h incl. -M_a qdd, N*m): the lockstep
   answer the dynamics node waits for;
-* ``hydro/link_wrenches/link_i``: force on link i and moment about its joint;
+* ``hydro/link_wrenches/link_i``: force on link i and moment about its joint (this and the
+  markers only while subscribed, :func:`fishtail_twin.ros.topics.wanted`);
 * ``hydro/markers`` (at most ``markers_rate_hz`` in sim time): a line list of the tail
   (``tail``) and, for the panel method, triangle lists of its body panels (``panels``,
   coloured by the pressure coefficient Cp = (p - p_inf) / (rho U_ref^2 / 2), U_ref =

@@ -82,16 +82,20 @@ def rclpy_session() -> Iterator[None]:
             rclpy.try_shutdown()
 
 
-def make_executor(context: Context | None = None, message_info: bool = False) -> Executor:
+def make_executor(
+    context: Context | None = None, message_info: bool = False, nodes: Sequence[Node] = ()
+) -> Executor:
     """The executor a twin process spins: rclpy's ``EventsExecutor`` (C++: the
     middleware's listeners queue the events, instead of a wait set rebuilt in Python at
-    every spin; it cut the executor's CPU per lockstep step about 3x, BENCHMARKS.md) or,
-    with ``FISHTAIL_EXECUTOR=single`` or ``message_info`` (a node with subscription
-    callbacks that take the message info, which rclpy 7.1.6's EventsExecutor fails on
-    with "SystemError: null argument to internal routine": the recorder), the
-    ``SingleThreadedExecutor``. Only ``spin_once`` loops are used: ``EventsExecutor.spin()``
+    every spin; it cut the executor's CPU per lockstep step about 3x, BENCHMARKS.md) or
+    the ``SingleThreadedExecutor``: with ``FISHTAIL_EXECUTOR=single``, for ``message_info``
+    (subscription callbacks that take the message info, which rclpy 7.1.6's
+    EventsExecutor fails on with "SystemError: null argument to internal routine": the
+    recorder), and for ``nodes`` with guard conditions ("Guard conditions not supported":
+    the Foxglove bridge). Only ``spin_once`` loops are used: ``EventsExecutor.spin()``
     hangs here (docs/toolchain.md §4)."""
-    if message_info or os.environ.get(EXECUTOR_ENV, "events") == "single":
+    single = os.environ.get(EXECUTOR_ENV, "events") == "single"
+    if single or message_info or any(node.guards for node in nodes):
         return SingleThreadedExecutor(context=context)
     from rclpy.experimental import EventsExecutor
 
@@ -128,7 +132,7 @@ def run_node(make: Callable[[], Node], args: Sequence[str] | None = None) -> int
     try:
         with stop_on_signals() as stop:
             node = make()
-            executor = make_executor()
+            executor = make_executor(nodes=[node])
             executor.add_node(node)
             while not stop.is_set() and rclpy.ok():
                 executor.spin_once(timeout_sec=0.1)
