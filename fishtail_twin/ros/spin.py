@@ -95,7 +95,8 @@ def make_executor(
     the Foxglove bridge). Only ``spin_once`` loops are used: ``EventsExecutor.spin()``
     hangs here (docs/toolchain.md §4)."""
     single = os.environ.get(EXECUTOR_ENV, "events") == "single"
-    if single or message_info or any(node.guards for node in nodes):
+    # Node.guards is an iterator (always truthy): look at its items.
+    if single or message_info or any(list(node.guards) for node in nodes):
         return SingleThreadedExecutor(context=context)
     from rclpy.experimental import EventsExecutor
 
