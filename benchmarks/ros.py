@@ -151,13 +151,13 @@ def _targets(
             ("ROS per step, composed (stand-in) <= 0.5 ms", f"{composed.overhead * 1e3:.2f} ms",
              composed.overhead <= 0.5e-3),
         ]  # fmt: skip
-    if profiled is not None and "standin" in runs:
-        # A proxy of the wall-time targets that load does not inflate: the CPU of every
-        # process of the plain run minus the physics' CPU (from the profiled run).
-        for plain, prof, limit in zip(runs["standin"][:2], profiled, (1e-3, 0.5e-3), strict=True):
-            physics = sum(sp.get("physics", 0.0) for sp in prof.nodes.values())
-            cpu = plain.cpu_total - physics
-            what = "composed" if plain.composed else "launched"
+    for run, limit in zip(profiled or (), (1e-3, 0.5e-3), strict=False):
+        # A proxy of the wall-time targets that load inflates less: the CPU of every process
+        # minus the physics' CPU, both from the same profiled run (which pays the sections'
+        # ~50 us a step: an upper bound).
+        cpu = run.overhead_cpu
+        if cpu is not None:
+            what = "composed" if run.composed else "launched"
             rows.append((f"(proxy) ROS CPU per step, {what} (stand-in) <= {limit * 1e3:g} ms",
                          f"{cpu * 1e3:.2f} ms (all processes)", cpu <= limit))  # fmt: skip
     if realtime:  # the first row: the default water model
