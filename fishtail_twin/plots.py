@@ -7,12 +7,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+if TYPE_CHECKING:
+    from fishtail_twin.core.sweep import ParabolaFit
 
 __all__ = [
     "plot_forces_vs_time",
@@ -22,6 +26,8 @@ __all__ = [
     "plot_frequency_sweep",
     "plot_tail_motion",
     "plot_sweep_parameter",
+    "plot_bending_angle",
+    "write_paper_figures",
 ]
 
 
@@ -51,7 +57,7 @@ def plot_forces_vs_time(
     """Fig. 8: thrust and side force against time, one line per pump pressure.
 
     Args:
-        runs: (pressure_Pa, record arrays with 't', 'thrust_n', 'side_force_n') pairs.
+        runs: (pressure_pa, record arrays with 't', 'thrust_n', 'side_force_n') pairs.
     """
     fig, (ax_t, ax_s) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     cmap = plt.get_cmap("viridis")
@@ -221,10 +227,10 @@ def plot_tail_motion(a: dict[str, np.ndarray], path: str | Path) -> Path:
 
 #: (row key, scale, axis label) of the four panels of :func:`plot_sweep_parameter`.
 _SWEEP_PANELS = (
-    ("mean_thrust_N", 1e3, "mean thrust [mN]"),
+    ("mean_thrust_n", 1e3, "mean thrust [mN]"),
     ("tip_amplitude_m", 1e3, "tip amplitude [mm]"),
-    ("mean_power_W", 1e3, "mean power to the water [mW]"),
-    ("thrust_per_power_N_per_W", 1.0, "thrust / power to the water [N/W]"),
+    ("mean_power_w", 1e3, "mean power to the water [mW]"),
+    ("thrust_per_power_n_per_w", 1.0, "thrust / power to the water [N/W]"),
 )
 
 
@@ -286,3 +292,89 @@ def _value(row: dict | None, key: str) -> float:
 
 def _short(v: object) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def plot_bending_angle(robot, result, pressure_table, path: str | Path) -> Path:
+    """The paper's Fig. 5: total bending angle theta = sum theta_i vs pressure, FE table
+    (markers) and calibrated chain (line) of a :mod:`fishtail_twin.core.chain.calibration`
+    result. Writes a PNG.
+
+    Raises:
+        CalibrationError: the file cannot be written.
+    """
+    from fishtail_twin.core.chain.calibration import bending_angle_curve
+    from fishtail_twin.errors import CalibrationError
+
+    grid, theta = bending_angle_curve(robot, result, pressure_table)
+    p = pressure_table.load
+    fig, ax = plt.subplots(figsize=(5.5, 4.0), dpi=120)
+    ax.plot(p / 1e3, np.degrees(pressure_table.theta.sum(axis=1)), "o", label="FE table")
+    ax.plot(grid / 1e3, np.degrees(theta), "-", label="bar-spring chain (calibrated)")
+    ax.set_xlabel("pressure p (kPa)")
+    ax.set_ylabel(r"total bending angle $\theta = \sum_i \theta_i$ (deg)")
+    ax.set_title("Bending angle vs pressure")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    path = Path(path)
+    try:
+        fig.savefig(path)
+    except OSError as exc:
+        raise CalibrationError(f"{path}: cannot write the plot: {exc.strerror}") from None
+    finally:
+        plt.close(fig)
+    return path
+
+
+def write_paper_figures(out: Path, rows: list[dict], fit: ParabolaFit, f0: float) -> list[Path]:
+    """Figs. 8-10 of the paper (first frequency) and the frequency-sweep plot.
+
+    ``rows`` need ``pressure_pa``, ``frequency_hz``, ``mean_thrust_n``, ``tip_amplitude_m``,
+    ``_record`` (time-series arrays) and ``_wake`` (snapshot or None).
+    """
+    out.mkdir(parents=True, exist_ok=True)
+    files = []
+    at_f0 = [r for r in rows if r["frequency_hz"] == f0]
+    shown = [r for r in at_f0 if r["pressure_pa"] > 0]
+    if len(shown) > 4:  # keep Fig. 8 readable: four pressures spread over the range
+        idx = sorted({round(i * (len(shown) - 1) / 3) for i in range(4)})
+        shown = [shown[i] for i in idx]
+    if shown:
+        files.append(
+            plot_forces_vs_time(
+                [(r["pressure_pa"], r["_record"]) for r in shown], out / "fig8_forces_vs_time.png"
+            )
+        )
+    if len(at_f0) >= 2:
+        files.append(
+            plot_mean_thrust_vs_pressure(
+                [r["pressure_pa"] for r in at_f0],
+                [r["mean_thrust_n"] for r in at_f0],
+                fit["a_n_per_pa2"],
+                fit["r2"],
+                out / "fig9_mean_thrust_vs_pressure.png",
+            )
+        )
+    with_wake = [r for r in at_f0 if r.get("_wake") is not None and r["pressure_pa"] > 0]
+    if with_wake:  # Fig. 10: the lowest and the highest pressure side by side
+        pair = [with_wake[0], with_wake[-1]] if len(with_wake) > 1 else with_wake
+        files.append(
+            plot_wake(
+                [(f"{r['pressure_pa'] / 1e3:.0f} kPa", *r["_wake"]) for r in pair],
+                out / "fig10_wake.png",
+            )
+        )
+    freqs = sorted({r["frequency_hz"] for r in rows})
+    if len(freqs) >= 2:
+        p_top = max(r["pressure_pa"] for r in rows)
+        fr = [r for r in rows if r["pressure_pa"] == p_top]
+        files.append(
+            plot_frequency_sweep(
+                [r["frequency_hz"] for r in fr],
+                [r["mean_thrust_n"] for r in fr],
+                [r["tip_amplitude_m"] for r in fr],
+                out / "frequency_sweep.png",
+                p_top,
+            )
+        )
+    return files

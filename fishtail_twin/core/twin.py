@@ -44,11 +44,13 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TypedDict
 
 import numpy as np
 
 from fishtail_twin.config import TwinConfig
 from fishtail_twin.core.chain import Chain, ChainState
+from fishtail_twin.core.cycles import whole_cycles
 from fishtail_twin.core.hydro.loads import HydroLoads, HydroModel
 from fishtail_twin.core.pump import Pump, PumpState
 from fishtail_twin.errors import SimulationError
@@ -63,6 +65,7 @@ __all__ = [
     "CouplingMemory",
     "sim_time",
     "summarize",
+    "CycleStats",
 ]
 
 COUPLINGS = ("added_mass", "lagged", "strong")
@@ -237,7 +240,7 @@ class Twin:
         if water is not None and loads is None:
             loads = water.step(self.chain.kinematics(s.chain))
             _check_loads(loads, self.t)
-        if self.coupling == "strong" and water is not None:
+        if self.coupling == "strong" and water is not None and loads is not None:
             chain1, water, loads1 = self._strong_step(s.chain, p1, water, loads)
             memory = None
         else:
@@ -334,7 +337,22 @@ def _check_loads(loads: HydroLoads, t: float) -> None:
             raise SimulationError(f"hydro {name} became non-finite at t = {t:.6f} s")
 
 
-def summarize(rec: TwinRecord, frequency_hz: float, transient_cycles: int) -> dict[str, float]:
+class CycleStats(TypedDict):
+    """Cycle statistics of a run (:func:`summarize`): SI, unit in each key."""
+
+    mean_thrust_n: float
+    thrust_amplitude_n: float
+    thrust_2f_amplitude_n: float
+    mean_side_force_n: float
+    side_force_amplitude_n: float
+    side_force_1f_amplitude_n: float
+    tip_amplitude_m: float
+    mean_power_w: float
+    cycles_averaged: float
+    cycles_dropped: float
+
+
+def summarize(rec: TwinRecord, frequency_hz: float, transient_cycles: int) -> CycleStats:
     """Cycle statistics over whole cycles after ``transient_cycles`` start-up cycles.
 
     Means are over an integer number of pump cycles; ``*_amplitude_*`` are half the
@@ -343,15 +361,12 @@ def summarize(rec: TwinRecord, frequency_hz: float, transient_cycles: int) -> di
     """
     a = rec.arrays()
     t = a["t"]
-    period = 1.0 / frequency_hz
-    n_cycles = int(math.floor(t[-1] / period + 1e-9)) - transient_cycles if len(t) else 0
-    if n_cycles < 1:
+    t0, t1, n_cycles = whole_cycles(float(t[-1]) if len(t) else 0.0, frequency_hz, transient_cycles)
+    if not len(t) or n_cycles < 1:
         raise SimulationError(
             f"run too short for statistics: {t[-1] if len(t) else 0:.3g} s is not more than "
             f"{transient_cycles} transient cycle(s) + 1 cycle at {frequency_hz:g} Hz"
         )
-    t0 = transient_cycles * period
-    t1 = t0 + n_cycles * period
     w = (t > t0 + 1e-12) & (t <= t1 + 1e-12)
 
     def amp(x: np.ndarray) -> float:
@@ -363,18 +378,18 @@ def summarize(rec: TwinRecord, frequency_hz: float, transient_cycles: int) -> di
         phase = 2.0 * np.pi * order * frequency_hz * t[w]
         return float(2.0 * np.abs(np.mean(x[w] * np.exp(-1j * phase))))
 
-    return {
-        "mean_thrust_N": float(np.mean(a["thrust_n"][w])),
-        "thrust_amplitude_N": amp(a["thrust_n"]),
-        "thrust_2f_amplitude_N": harmonic(a["thrust_n"], 2),
-        "mean_side_force_N": float(np.mean(a["side_force_n"][w])),
-        "side_force_amplitude_N": amp(a["side_force_n"]),
-        "side_force_1f_amplitude_N": harmonic(a["side_force_n"], 1),
-        "tip_amplitude_m": amp(a["tip_y_m"]),
-        "mean_power_W": float(np.mean(a["power_w"][w])),
-        "cycles_averaged": float(n_cycles),
-        "cycles_dropped": float(transient_cycles),
-    }
+    return CycleStats(
+        mean_thrust_n=float(np.mean(a["thrust_n"][w])),
+        thrust_amplitude_n=amp(a["thrust_n"]),
+        thrust_2f_amplitude_n=harmonic(a["thrust_n"], 2),
+        mean_side_force_n=float(np.mean(a["side_force_n"][w])),
+        side_force_amplitude_n=amp(a["side_force_n"]),
+        side_force_1f_amplitude_n=harmonic(a["side_force_n"], 1),
+        tip_amplitude_m=amp(a["tip_y_m"]),
+        mean_power_w=float(np.mean(a["power_w"][w])),
+        cycles_averaged=float(n_cycles),
+        cycles_dropped=float(transient_cycles),
+    )
 
 
 def timed_run(twin: Twin, duration_s: float, **kw) -> tuple[TwinRecord, float]:

@@ -22,6 +22,7 @@ Params-file node keys follow rcl: a fully qualified name, ``/**`` (any node) and
 from __future__ import annotations
 
 import difflib
+import functools
 import re
 import typing
 from collections.abc import Callable, Iterator, Sequence
@@ -31,21 +32,23 @@ from typing import Any
 import yaml
 
 from fishtail_twin.config import (
-    CONFIG_FILES,
+    SECTIONS,
     TwinConfig,
+    flatten,
     from_params,
     leaf_fields,
+    load_named_section,
     nest_dotted,
+    section_of_file,
     to_params,
     type_name,
+    yaml_error_where,
 )
 from fishtail_twin.errors import ConfigError, InputError
+from fishtail_twin.ros.args import ros_sources
 from fishtail_twin.ros.registry import NODE_EXTRA_PARAMETERS, NODES
 
-__all__ = ["check_node_parameters", "parse_overrides", "node_parameter_types"]
-
-#: ROS arguments that take a value (skipped when looking for params files and -p).
-_WITH_VALUE = {"-r", "--remap", "-e", "--enclave", "--log-level", "--log-config-file"}
+__all__ = ["check_node_parameters", "parse_overrides", "node_parameter_types", "read_params_file"]
 
 
 def node_parameter_types(name: str) -> dict[str, Any]:
@@ -59,25 +62,21 @@ def node_parameter_types(name: str) -> dict[str, Any]:
 
 
 def _sections(name: str) -> list[tuple[str, type, Callable[[TwinConfig], Any]]]:
-    """``(file, dataclass, cfg -> its default values)`` of each params file the node reads:
-    the twin's sections, and the bridge's own ``foxglove.yaml``."""
-    by_file = {fname: section for section, (fname, _, _) in CONFIG_FILES.items()}
-    out = []
+    """``(file, dataclass, cfg -> its default values)`` of each params file the node reads
+    (:data:`fishtail_twin.config.SECTIONS`: the twin's and the optional ones)."""
+    out: list[tuple[str, type, Callable[[TwinConfig], Any]]] = []
     for fname in NODES[name][1]:
-        if fname in by_file:
-            section = by_file[fname]
-            cls = CONFIG_FILES[section][2]
-            out.append((fname, cls, lambda cfg, s=section: getattr(cfg, s)))
-        else:
-            from fishtail_twin.ros.foxglove.config import (
-                FILE_NAME,
-                FoxgloveConfig,
-                load_foxglove_config,
-            )
-
-            assert fname == FILE_NAME, fname  # a new node's own file: add it here
-            out.append((fname, FoxgloveConfig, lambda cfg: load_foxglove_config(cfg.directory)))
+        section = section_of_file(fname)
+        if section is None:
+            raise TypeError(f"{fname} of node {name} is not in config.SECTIONS")  # programming
+        s = SECTIONS[section]
+        out.append((fname, s.cls, functools.partial(_defaults, section, s.in_twin)))
     return out
+
+
+def _defaults(section: str, in_twin: bool, cfg: TwinConfig) -> Any:
+    """The default values of ``section``: from ``cfg``, or its optional file."""
+    return getattr(cfg, section) if in_twin else load_named_section(section, cfg.directory)
 
 
 def _as_rcl(value: Any, tp: Any) -> Any:
@@ -104,14 +103,6 @@ def _ros_type_ok(value: Any, tp: Any) -> bool:
     if tp is int:
         return type(value) is int
     return type(value) is tp
-
-
-def _flatten(params: dict[str, Any], prefix: str = "") -> Iterator[tuple[str, Any]]:
-    for key, value in params.items():
-        if isinstance(value, dict):
-            yield from _flatten(value, f"{prefix}{key}.")
-        else:
-            yield prefix + str(key), value
 
 
 def _pattern(key: str) -> re.Pattern:
@@ -141,7 +132,8 @@ def _node_entries(doc: Any, file: str, prefix: str = "") -> Iterator[tuple[str, 
             yield from _node_entries(body, file, name)
 
 
-def _read_params_file(path: str) -> Any:
+def read_params_file(path: str) -> Any:
+    """The YAML of a ``--params-file`` (ConfigError naming it if missing or broken)."""
     try:
         text = Path(path).read_text()
     except FileNotFoundError:
@@ -151,38 +143,7 @@ def _read_params_file(path: str) -> Any:
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise ConfigError(f"YAML syntax error{where}: {problem}", file=path) from None
-
-
-def _user_sources(ros_args: Sequence[str]) -> list[tuple[str, str]]:
-    """``("file", path)`` and ``("param", "name:=value")`` in the order given, from the
-    ``--ros-args`` sections of ``ros_args`` (a lone ``--`` ends a section)."""
-    out: list[tuple[str, str]] = []
-    inside = False
-    i = 0
-    while i < len(ros_args):
-        a = ros_args[i]
-        if a == "--ros-args":
-            inside = True
-        elif a == "--":
-            inside = False
-        elif inside and a == "--params-file":
-            if i + 1 >= len(ros_args):
-                raise InputError("--params-file needs a file name")
-            out.append(("file", ros_args[i + 1]))
-            i += 1
-        elif inside and a in ("-p", "--param"):
-            if i + 1 >= len(ros_args):
-                raise InputError(f"{a} needs name:=value")
-            out.append(("param", ros_args[i + 1]))
-            i += 1
-        elif inside and a in _WITH_VALUE:
-            i += 1
-        i += 1
-    return out
+        raise ConfigError(f"YAML syntax error{yaml_error_where(exc)}", file=path) from None
 
 
 def parse_overrides(items: Sequence[str], types: dict[str, Any]) -> dict[str, Any]:
@@ -234,18 +195,18 @@ def check_node_parameters(
     values: dict[str, Any] = {}
     origin: dict[str, str] = {}
     for _, _, defaults in _sections(name):
-        for key, value in _flatten(to_params(defaults(cfg))):
+        for key, value in flatten(to_params(defaults(cfg))):
             values[key] = value
-    sources = _user_sources(ros_args)
+    sources = ros_sources(ros_args)
     params = [s for kind, s in sources if kind == "param"]
     overrides = parse_overrides(params, own)
     for kind, source in sources:
         if kind == "file":
-            for key, body in _node_entries(_read_params_file(source), source):
+            for key, body in _node_entries(read_params_file(source), source):
                 if not _pattern(key).fullmatch(fqn):
                     continue
                 exact = "*" not in key
-                for pname, value in _flatten(body):
+                for pname, value in flatten(body):
                     value = _as_rcl(value, own.get(pname))
                     _check_one(pname, value, own, every, exact, source)
                     if pname in own:

@@ -1,7 +1,7 @@
 """The main loop shared by every twin node's ``main``: spin, stop on a signal, flush, exit.
 
 ``rclpy.init()`` returns None in Jazzy (no context manager); a SingleThreadedExecutor is
-used because the multi-threaded one was ~10x slower in ping-pong here (REFERENCE.md §5).
+used because the multi-threaded one was ~10x slower in ping-pong here (docs/toolchain.md §4).
 
 Nothing published is lost at a clean stop: rclpy's own signal handlers would shut the
 context down at once, so a message published just before SIGINT could still be in flight
@@ -14,10 +14,11 @@ sent, and only then is the node destroyed. A second signal skips the wait.
 
 from __future__ import annotations
 
+import contextlib
 import re
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 
 import rclpy
 from rclpy.duration import Duration
@@ -28,8 +29,9 @@ from rclpy.signals import SignalHandlerOptions
 
 from fishtail_twin.errors import InputError
 from fishtail_twin.ros.bag.stop import stop_on_signals
+from fishtail_twin.ros.timing import report_lines
 
-__all__ = ["run_node", "flush_publishers", "init_rclpy", "FLUSH_TIMEOUT_S"]
+__all__ = ["run_node", "flush_publishers", "init_rclpy", "rclpy_session", "FLUSH_TIMEOUT_S"]
 
 #: Longest wait for acknowledgements at a stop, s (all publishers together). They come
 #: within ~50 ms (the writers' heartbeat period, fastdds_discovery.xml); well under the
@@ -49,6 +51,21 @@ def init_rclpy(args: Sequence[str] | None, **kwargs) -> None:
         # /project/src/parser.c:271, at ..." -> without the C source locations
         text = re.sub(r",? at /\S+:\d+", "", str(exc)).strip()
         raise InputError(f"cannot start ROS: {text}") from None
+
+
+@contextlib.contextmanager
+def rclpy_session() -> Iterator[None]:
+    """rclpy initialised for the block (the Python APIs ``record`` and ``play``): with no
+    ROS arguments and our own signal handling, unless the caller already initialised it;
+    shut down after the block if it was started here."""
+    owns = not rclpy.ok()
+    if owns:
+        rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        yield
+    finally:
+        if owns:
+            rclpy.try_shutdown()
 
 
 def flush_publishers(node: Node, timeout_s: float = FLUSH_TIMEOUT_S) -> bool:
@@ -97,21 +114,9 @@ def run_node(make: Callable[[], Node], args: Sequence[str] | None = None) -> int
             raise
     finally:
         if node is not None:
-            for line in _report_lines(node):  # read back by the launcher
+            for line in report_lines(node):  # read back by the launcher
                 # stderr, not the logger: rosout may be gone at this point
                 print(f"[{node.get_fully_qualified_name()}] {line}", file=sys.stderr)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0
-
-
-def _report_lines(node: Node) -> list[str]:
-    """The node's end-of-run report: physics timing, and whatever ``report_lines()`` adds."""
-    lines = []
-    timer = getattr(node, "timer", None)  # physics timing (fishtail_twin.ros.timing)
-    if timer is not None and timer.times:
-        lines.append(timer.line())
-    extra = getattr(node, "report_lines", None)
-    if callable(extra):
-        lines += list(extra())
-    return lines

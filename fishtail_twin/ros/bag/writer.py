@@ -1,6 +1,6 @@
 """rosbag2-compatible MCAP bag writer (no rclpy): :class:`BagWriter`.
 
-Layout (what rosbag2's MCAP storage writes, REFERENCE.md §5): a directory ``NAME/`` with
+Layout (what rosbag2's MCAP storage writes, docs/toolchain.md §7): a directory ``NAME/`` with
 ``NAME_0.mcap``, ``NAME_1.mcap``, ... and ``metadata.yaml`` (version 9). Every file has
 profile ``ros2``, one ``ros2msg`` schema per type (full text from :mod:`.msgdefs`), one
 ``cdr`` channel per topic with metadata ``offered_qos_profiles`` and ``topic_type_hash``,
@@ -184,7 +184,7 @@ class BagWriter:
         sink = _FileSink(self.path / name)
         codec = COMPRESSIONS[self.compression]
         writer = Writer(
-            sink,  # type: ignore[arg-type]  # file-like: write/tell/flush
+            sink,  # file-like: write/tell/flush
             chunk_size=self.chunk_size,
             compression=codec if codec is not None else CompressionType.NONE,
         )

@@ -42,6 +42,7 @@ def test_theodorsen_function_values():
     )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("k", "motion"),
     [(0.1, "heave"), (0.5, "heave"), (1.0, "heave"), (0.5, "pitch")],
@@ -54,6 +55,7 @@ def test_theodorsen_lift_within_3_percent_and_2_deg(k, motion):
     assert abs(r["phase_error_deg"]) < 2.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("k", [0.1, 0.5])
 def test_theodorsen_time_step_independent(k):
     """|C_L| changes by < 1 % from 40 to 160 steps per cycle (measured 0.24 % at k = 0.1,
@@ -71,6 +73,7 @@ THEODORSEN_K1_STEPS = (
 )
 
 
+@pytest.mark.slow
 @pytest.mark.xfail(reason=THEODORSEN_K1_STEPS, strict=True)
 def test_theodorsen_time_step_independent_at_k1():
     coarse, fine = theodorsen(k=1.0, dt_per_cycle=40), theodorsen(k=1.0, dt_per_cycle=160)
@@ -79,6 +82,7 @@ def test_theodorsen_time_step_independent_at_k1():
     np.testing.assert_allclose(coarse["computed"], fine["computed"], rtol=0.01)
 
 
+@pytest.mark.slow
 def test_garrick_thrust_and_efficiency():
     """Garrick (1936), pure heave k = 1, h0/c = 0.05: C_T 0.009458, eta 0.558.
     Measured on the midspan strip: C_T +0.03 %, eta -0.07 % (the flat plate's thrust is
@@ -106,6 +110,7 @@ THICK_SECTION = (
 )
 
 
+@pytest.mark.slow
 @pytest.mark.xfail(reason=THICK_SECTION, strict=True)
 def test_thick_section_vs_2d_reference():
     r = theodorsen(k=0.5, thickness=0.12)
