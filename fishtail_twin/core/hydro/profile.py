@@ -53,7 +53,7 @@ def _velocity_label(args: tuple, kwargs: dict) -> str:
 def panel_step_sections() -> list[tuple[object, str, Label]]:
     """(owner, attribute, label) of the sections of a :class:`~.fish.FishHydro` step, for
     this version of the package or an older one (missing names are skipped)."""
-    spec = [
+    spec: list[tuple[str, str, Label]] = [
         ("fish_geometry", "FishMeshKinematics.pose", "pose (vertices, velocities, Jacobian)"),
         ("solver", "PanelSolver._geometry", "panel geometry"),
         ("solver", "PanelSolver._wake_lines", "wake lines (convect, keep outside, shed)"),
@@ -69,8 +69,9 @@ def panel_step_sections() -> list[tuple[object, str, Label]]:
         ("solver", "PanelSolver.solve", "rest of the solver step"),
         ("fish", "FishHydro.step", "rest of the fish step"),
     ]
-    out = []
+    out: list[tuple[object, str, Label]] = []
     for module, dotted, label in spec:
+        owner: object
         try:
             owner = importlib.import_module(f"fishtail_twin.core.hydro.{module}")
         except ImportError:

@@ -4,6 +4,8 @@ the formulas and their references)."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from fishtail_twin.core.hydro import surface_loads as SL
@@ -11,11 +13,33 @@ from fishtail_twin.core.hydro.flow import Flow
 from fishtail_twin.core.hydro.linear import lu_solve
 from fishtail_twin.core.hydro.mirror import REFLECT
 
+if TYPE_CHECKING:
+    from fishtail_twin.core.hydro.geometry import Mesh, Segments
+    from fishtail_twin.core.hydro.group_cache import GroupPointVelocity
+    from fishtail_twin.core.hydro.influence import InfluenceBlocks
+    from fishtail_twin.core.hydro.mirror import Mirror
+
 __all__ = ["SolverLoads"]
 
 
 class SolverLoads:
     """Mixin of :class:`~.solver.PanelSolver` (uses its mesh, blocks, segments, mirror)."""
+
+    # set by PanelSolver.__init__ / its block build (declared here for type checkers)
+    mesh: Mesh
+    rho: float
+    free_stream: np.ndarray
+    nb: int
+    nf: int
+    segments: Segments
+    blocks: InfluenceBlocks
+    mirror: Mirror | None
+    _bound: np.ndarray
+    _bound_inc: Any  # scipy.sparse CSR matrix
+    _seg_panel: np.ndarray
+    _thick_nbr: np.ndarray
+    _load_pairs: tuple[np.ndarray, np.ndarray, np.ndarray] | None
+    _load_points: GroupPointVelocity | None
 
     def _loads(self, inp, pdata, vpanel, sigma, mu, dmu_dt, flow: Flow) -> dict:
         """Pressure, panel forces and the lattice's vortex forces (:mod:`.surface_loads`)."""
