@@ -80,6 +80,8 @@ def loads_from_result(
     m_on = cross_rows(at[on] - joints[o], f_on)  # about each point's own link's joint
     link_forces = np.stack([np.bincount(o, f_on[:, k], minlength=n) for k in range(3)], 1)
     link_moments = np.stack([np.bincount(o, m_on[:, k], minlength=n) for k in range(3)], 1)
+    if res.panel_jacobian is None or res.seg_jacobian is None:
+        raise HydroError("link loads need a step solved with the links' Jacobian")
     q = np.einsum("pkj,pk->j", res.panel_jacobian, res.force)
     q += np.einsum("pkj,pk->j", res.seg_jacobian, res.seg_force)
     power = res.power()
@@ -163,6 +165,7 @@ class FishHydro:
         # dmu/dt is a backward difference, so the added-mass reaction in the loads is
         # -M_a times the same backward difference of qd (HydroLoads convention).
         qdd_seen = backward_rate(np.asarray(kin.qd, float), float(kin.t), history)
+        assert res.added_mass is not None  # the step carries the links' Jacobian
         loads = loads_from_result(res, kin, self.geometry.panel_link, res.added_mass, qdd_seen)
         self._qd_history_before = history
         self._qd_history = [(float(kin.t), np.array(kin.qd, float))] + history[:1]
@@ -174,6 +177,7 @@ class FishHydro:
         """Added-mass matrix (N, N) in joint coordinates at the last step, kg*m^2."""
         if self.result is None:
             raise HydroError("added_mass() needs a step first")
+        assert self.result.added_mass is not None  # every step carries the Jacobian
         return self.result.added_mass
 
     def panel_vertices(self) -> np.ndarray:

@@ -179,8 +179,8 @@ def _stations(robot: RobotConfig, hydro: HydroConfig, f: int):
     # the fin's root fairing: the tail-tip ring, then the closing rings (last: width 0)
     for k in range(n_cl + 1):
         d = robot.fin_root_fairing_length_m * k / n_cl
-        xi = k / n_cl  # Hermite: smooth on the tail, a cusp into the fin's sheet
-        width = robot.tail_thickness_tip_m * (1 - xi) ** 2 * (1 + 2 * xi)
+        u = k / n_cl  # Hermite: smooth on the tail, a cusp into the fin's sheet
+        width = robot.tail_thickness_tip_m * (1 - u) ** 2 * (1 + 2 * u)
         rows.append((-tail_len - d, width, _fin_height(robot, d), n - 1, False, n + 1))
     return rows, starts, tail_len
 

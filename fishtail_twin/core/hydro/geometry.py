@@ -90,8 +90,9 @@ class Mesh:
     te_upper: np.ndarray
     te_lower: np.ndarray
     neighbors: np.ndarray = field(repr=False)
-    thin: np.ndarray | None = field(default=None, repr=False)
-    colloc_uv: np.ndarray | None = field(default=None, repr=False)
+    # None (the default) is replaced in __post_init__: after construction both are arrays
+    thin: np.ndarray = field(default=None, repr=False)  # type: ignore[arg-type]
+    colloc_uv: np.ndarray = field(default=None, repr=False)  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
         n = self.panels.shape[0]
@@ -141,7 +142,12 @@ class Mesh:
 
     def segments(self) -> Segments:
         """The unique vortex segments of all panels (see :class:`Segments`)."""
-        rows, cols, vals, ends, thin, trailing = [], [], [], [], [], []
+        rows: list[int] = []
+        cols: list[int] = []
+        vals: list[float] = []
+        ends: list[tuple[int, int]] = []
+        thin: list[bool] = []
+        trailing: list[bool] = []
         te_edges = set()
         for k in range(self.n_te):
             if self.te_lower[k] < 0:
@@ -256,7 +262,8 @@ def _loft(rings: np.ndarray, tol: float = 1e-10) -> _Loft:
     remap[order] = np.arange(order.size)
     ids = remap[inverse].reshape(s_count, m)
     vertices = flat[first[order]].copy()
-    panels, panel_of = [], -np.ones((s_count - 1, m), dtype=np.int64)
+    panels: list[list[int]] = []
+    panel_of = -np.ones((s_count - 1, m), dtype=np.int64)
     for s in range(s_count - 1):
         for k in range(m):
             k2 = (k + 1) % m
@@ -340,7 +347,7 @@ def assemble(
         te_lower=np.array(te_l, dtype=np.int64),
         neighbors=_neighbors(vertices, panels, te_pairs, thin),
         thin=thin,
-        colloc_uv=colloc_uv,
+        colloc_uv=colloc_uv,  # type: ignore[arg-type]  # None: Mesh's default
     )
 
 

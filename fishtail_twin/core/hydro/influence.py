@@ -149,6 +149,7 @@ class InfluenceBlocks:
         low = mesh.te_lower >= 0
         a[:, mesh.te_lower[low]] -= new[:, low]
         if mu_old is not None and mu_old.shape[0]:
+            assert old_weight is not None and old_cores is not None  # given with mu_old
             mu_w = mu_old * old_weight[:, None]
             if nrb:
                 phi = np.empty(nrb)

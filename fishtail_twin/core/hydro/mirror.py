@@ -125,9 +125,7 @@ def find_mirror(mesh: Mesh, segments: Segments, rel_tol: float = 1e-9) -> Mirror
     panel = np.array([key.get(frozenset(vertex[p].tolist()), -1) for p in mesh.panels])
     if (panel < 0).any() or (panel[panel] != np.arange(panel.size)).any():
         return None
-    thin = mesh.thin
-    assert thin is not None  # Mesh.__post_init__ sets it
-    if (thin[panel] != thin).any() or (mesh.part[panel] != mesh.part).any():
+    if (mesh.thin[panel] != mesh.thin).any() or (mesh.part[panel] != mesh.part).any():
         return None
     te = mesh.te_vertices
     if te.size and (vertex[te] != te[::-1]).any():

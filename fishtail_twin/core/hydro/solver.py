@@ -183,7 +183,7 @@ class PanelSolver(SolverLoads):
             image = pos[m.segment[bound]]
             mid = self.mesh.vertices[self.segments.ends[bound]].mean(axis=1)
             thick = self.mesh.corners()[: self.nb]
-            edge = on_edges(thick, mid).any(axis=1) if self.nb else np.zeros(n, dtype=bool)
+            edge = np.asarray(on_edges(thick, mid).any(axis=1)) if self.nb else np.zeros(n, bool)
             mirrored = ~edge & ~edge[image] & (image > np.arange(n))
             evaluated = np.flatnonzero(~np.isin(np.arange(n), image[mirrored]))
             rep = np.searchsorted(evaluated, np.flatnonzero(mirrored))
@@ -217,7 +217,9 @@ class PanelSolver(SolverLoads):
         """The velocity field of a solved step (:class:`.flow.Flow`)."""
         nb = self.nb
         n_rows = 0 if wake is None else wake.n_rows
-        radii = self.core_radii(wake.mu, wake.age) if n_rows else np.zeros((0, 0))
+        radii = (
+            np.zeros((0, 0)) if wake is None or not n_rows else self.core_radii(wake.mu, wake.age)
+        )
         return Flow(
             self.free_stream,
             self.far_field_ratio,
@@ -295,7 +297,7 @@ class PanelSolver(SolverLoads):
         blocks.update(corners, pdata, targets)
         lines, mu_old, age_old = wake if wake is not None else (None, None, None)
         old_cores = old_weight = None
-        if mu_old is not None and mu_old.shape[0]:
+        if mu_old is not None and age_old is not None and mu_old.shape[0]:
             old_cores = self.core_radii(mu_old, age_old)
             old_weight = self.fade_weights(mu_old.shape[0] + 1)[1:]
         a, rhs = blocks.system(pdata, targets, lines, mu_old, old_cores, old_weight, self.smoothing)
@@ -379,15 +381,19 @@ class PanelSolver(SolverLoads):
         """The wake after this step, convected with V_inf (the free wake's velocity is
         filled in by the caller)."""
         mesh = self.mesh
-        hist = (None, float("nan")) if previous is None else (previous.mu_body, previous.t)
+        mu_prev, t_prev = (
+            (None, float("nan")) if previous is None else (previous.mu_body, previous.t)
+        )
         if not mesh.n_te:
             empty = np.zeros((0, 0, 3))
-            return WakeState(inp.t, empty, np.zeros((0, 0)), np.zeros(0), empty, mu, *hist, v_ref)
+            return WakeState(
+                inp.t, empty, np.zeros((0, 0)), np.zeros(0), empty, mu, mu_prev, t_prev, v_ref
+            )
         low = np.where(mesh.te_lower >= 0, mu[np.maximum(mesh.te_lower, 0)], 0.0)
         mu_new = np.concatenate([(mu[mesh.te_upper] - low)[None], mu_old])
         age = np.concatenate([[0.0], age_old])
         vel = np.broadcast_to(self.free_stream, lines.shape).copy()
-        return WakeState(inp.t, lines, mu_new, age, vel, mu, *hist, v_ref)
+        return WakeState(inp.t, lines, mu_new, age, vel, mu, mu_prev, t_prev, v_ref)
 
     def solve_steady(self, vertices: np.ndarray, wake_length: float) -> HydroResult:
         """Steady solution with a flat wake of one long row along V_inf (K&P §12.5).

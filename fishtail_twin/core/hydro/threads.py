@@ -19,7 +19,7 @@ def set_solver_threads(n: int) -> None:
     import numba
     from threadpoolctl import threadpool_limits
 
-    numba.set_num_threads(min(int(n), numba.config.NUMBA_NUM_THREADS))
+    numba.set_num_threads(min(int(n), _numba_max_threads()))
     threadpool_limits(limits=int(n), user_api="blas")
 
 
@@ -30,7 +30,7 @@ def solver_threads(n: int) -> Iterator[None]:
     from threadpoolctl import threadpool_limits
 
     before = numba.get_num_threads()
-    numba.set_num_threads(min(int(n), numba.config.NUMBA_NUM_THREADS))
+    numba.set_num_threads(min(int(n), _numba_max_threads()))
     try:
         with threadpool_limits(limits=int(n), user_api="blas"):
             yield
@@ -62,3 +62,11 @@ def one_blas_thread() -> Iterator[None]:
     finally:
         for lib, n in changed:
             lib.set_num_threads(n)
+
+
+def _numba_max_threads() -> int:
+    """NUMBA_NUM_THREADS, the most threads numba may use (its config module sets its
+    attributes at import, which a type checker cannot see)."""
+    import numba
+
+    return int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]

@@ -162,7 +162,7 @@ def oscillating_wing(
         last=ts >= ts[-1] - period * (1 - 0.5 / dt_per_cycle),
         omega=w,
         panels=mesh.n_panels,
-        wake_panels=wake.mu.size,
+        wake_panels=0 if wake is None else wake.mu.size,
     )
     return run
 
@@ -343,7 +343,7 @@ def wagner_case(
         wake = res.wake
         s_vals.append(n * ds)
         ratio.append(float(strip.force(res) @ lift_dir) / l_inf)
-    s_vals, ratio = np.array(s_vals), np.array(ratio)
+    s_arr, ratio_arr = np.array(s_vals), np.array(ratio)
     out = []
     for s in (2.0, 10.0):
         if s > s_end + 1e-9:
@@ -362,10 +362,10 @@ def wagner_case(
             record(
                 "wagner",
                 params,
-                float(np.interp(s, s_vals, ratio)),
+                float(np.interp(s, s_arr, ratio_arr)),
                 float(wagner_jones(s)),
                 quantity="C_L(s)/C_L(steady)",
-                _series=series(s=s_vals, ratio=ratio, phi_jones=wagner_jones(s_vals)),
+                _series=series(s=s_arr, ratio=ratio_arr, phi_jones=wagner_jones(s_arr)),
             )
         )
     return out
