@@ -84,7 +84,8 @@ class ThrustController(Node):
         self.create_timer(0.05, self.fetch_pump_parameters, clock=steady)
         # Watch (wall clock) that the twin is still there and its sim time still moves.
         self.started = steady.now()
-        self.pump_seen = False
+        self.pump_seen = False  # the pump answered its parameter service
+        self.twin_seen = False  # the pump and a /clock publisher were in the graph together
         self.last_sim = 0
         self.last_advance = steady.now()
         self.create_timer(0.25, self.watch_twin, clock=steady)
@@ -92,20 +93,23 @@ class ThrustController(Node):
     def watch_twin(self) -> None:
         now = self.steady.now()
         # The twin is there while its pump node is in the graph and /clock has a publisher.
-        present = ("pump", self.namespace) in self.get_node_names_and_namespaces() and (
-            self.count_publishers(self.clock_topic) > 0
-        )
+        # At start-up the pump can answer its parameter service before /clock has a
+        # publisher: the twin counts as gone only after it was seen whole, or when a pump
+        # that answered has left the graph.
+        pump_up = ("pump", self.namespace) in self.get_node_names_and_namespaces()
+        present = pump_up and self.count_publishers(self.clock_topic) > 0
         sim = self.get_clock().now().nanoseconds  # use_sim_time: the last /clock
         if sim != self.last_sim:
             self.last_sim, self.last_advance = sim, now
         waited = (now - self.started).nanoseconds * 1e-9
         stalled = (now - self.last_advance).nanoseconds * 1e-9
         if present:
-            self.pump_seen = True
-        elif self.pump_seen:
+            self.twin_seen = True
+        elif self.twin_seen or (self.pump_seen and not pump_up):
             self.failure = "the twin left the ROS graph (its pump node or /clock is gone)"
         elif waited > self.wait:
-            self.failure = f"no twin found in {self.wait:g} s (no node {self.namespace}/pump)"
+            what = "/clock publisher" if self.pump_seen else f"node {self.namespace}/pump"
+            self.failure = f"no twin found in {self.wait:g} s (no {what})"
         if not self.failure and self.last_sim and stalled > self.stall_timeout:
             self.failure = (
                 f"the twin stopped: /clock has not advanced for {stalled:.1f} s "
@@ -123,7 +127,7 @@ class ThrustController(Node):
 
     def got_pump_parameters(self, future) -> None:
         self.pending = None
-        self.pump_seen = True  # its parameter service answered: the twin is there
+        self.pump_seen = True  # its parameter service answered
         values = [v.double_value for v in future.result().values]
         self.period, self.amplitude, self.rated = 1.0 / values[0], values[1], values[2]
         self.get_logger().info(

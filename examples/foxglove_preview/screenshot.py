@@ -47,7 +47,10 @@ def devtools_page(user_dir: Path, timeout_s: float = 30.0) -> str:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
-        "-o", "--output", default=str(HERE.parents[1] / "docs" / "foxglove_preview.png")
+        "-o",
+        "--output",
+        default=str(HERE.parents[1] / "out" / "foxglove_preview.png"),
+        help="PNG to write (default out/; -o docs/foxglove_preview.png remakes the committed one)",
     )
     ap.add_argument("--chromium", default=shutil.which("chromium") or "/usr/bin/chromium")
     args = ap.parse_args()
@@ -93,7 +96,9 @@ def main() -> int:
                     if t > 30:
                         raise RuntimeError(f"the page drew too little: {title}")
                 shot = call("Page.captureScreenshot", format="png")
-            Path(args.output).write_bytes(base64.b64decode(shot["data"]))
+            out = Path(args.output)
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_bytes(base64.b64decode(shot["data"]))
             print(f"wrote {args.output} at sim time {t:g} s")
         finally:
             browser.terminate()

@@ -49,18 +49,25 @@ def node_arguments(name: str, config_dir: str | Path, extra: list[str] | None = 
 def own_options(name: str) -> tuple[argparse.ArgumentParser, str]:
     """The parser of node ``name``'s own options (its parameter shortcuts), and what it
     takes, for messages."""
-    parser = argparse.ArgumentParser(add_help=False, exit_on_error=False, allow_abbrev=False)
-    parser.add_argument("--config", default=None)
+    parser = argparse.ArgumentParser(
+        prog=f"fishtail-twin node {name}",
+        description=f"Run the {name} node in this process. ROS arguments go after --ros-args "
+        "(-p name:=value, --params-file FILE, -r from:=to); its parameters are listed by "
+        "`fishtail-twin config`.",
+        exit_on_error=False,
+        allow_abbrev=False,
+    )
+    parser.add_argument("--config", default=None, metavar="DIR", help="params directory")
     what = "--config"
     if name == "recorder":
-        parser.add_argument("-o", "--output")
-        parser.add_argument("-a", "--all", action="store_true", default=None)
-        parser.add_argument("--topics", nargs="+")
+        parser.add_argument("-o", "--output", help="bag directory to write")
+        parser.add_argument("-a", "--all", action="store_true", default=None, help="every topic")
+        parser.add_argument("--topics", nargs="+", help="these topics only")
         what = "-o, -a, --topics, --config"
     elif name == "foxglove":
-        parser.add_argument("--host")
-        parser.add_argument("--port", type=int)
-        parser.add_argument("--topics", nargs="+")
+        parser.add_argument("--host", help="address to bind (default 127.0.0.1)")
+        parser.add_argument("--port", type=int, help="WebSocket port (default 8765)")
+        parser.add_argument("--topics", nargs="+", help="these topics only")
         what = "--host, --port, --topics, --config"
     return parser, what
 

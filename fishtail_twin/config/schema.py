@@ -123,7 +123,7 @@ def check_fields(obj: Any) -> None:
             if not isinstance(v, (int, float)) or isinstance(v, bool) or meta.allows(v):
                 pass
             else:
-                unit = f" (in {meta.unit})" if meta.unit else ""
+                unit = f" (in {meta.unit})" if meta.unit not in ("", "1") else ""
                 raise ConfigError(f"expected {meta.constraint()}{unit}, got {v!r}", key=f.name)
             if meta.choices and v not in meta.choices:
                 raise ConfigError(f"expected one of {list(meta.choices)}, got {v!r}", key=f.name)

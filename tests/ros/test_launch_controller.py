@@ -4,6 +4,12 @@ The twin runs with the strip-theory STAND-IN water model (``model: standin``), n
 panel method: the controller needs ~16 simulated seconds, which the panel method (about
 40 ms per step here) would make a minute-long test. The controller logic does not depend
 on the water model.
+
+The convergence test runs the twin in real time, as hardware-in-the-loop does: in lockstep
+the twin steps as fast as the CPU allows and does not wait for an outside controller, so on
+a loaded machine the controller's once-a-cycle update lands a varying number of sim steps
+late and the loop's convergence in 16 cycles became a matter of luck (a last-cycle mean of
+13.8 mN against 12 was seen at load 8).
 """
 
 from __future__ import annotations
@@ -53,7 +59,9 @@ def test_controller_converges_to_target_thrust(standin_config):
     cfg = load_config(standin_config)
     period = 1.0 / cfg.pump.frequency_hz
     duration = 16 * period
-    with TwinLaunch(standin_config, collect=[cfg.topics.hydro_wrench.name]) as twin:
+    with TwinLaunch(
+        standin_config, mode="realtime", collect=[cfg.topics.hydro_wrench.name]
+    ) as twin:
         twin.start()
         ctrl = subprocess.Popen(
             [sys.executable, str(EXAMPLE), str(TARGET_N), "--config", str(standin_config)],
@@ -129,5 +137,40 @@ def test_controller_exits_with_a_message_once_the_twin_has_stopped(standin_confi
                 ctrl.wait()
     assert ctrl.returncode == 1
     # Normally the graph says so first; /clock stopping (10 s) is the fallback.
+    assert "the twin left the ROS graph" in err or "/clock has not advanced" in err, err
+    assert "Traceback" not in err
+
+
+def test_controller_started_before_the_twin_waits_for_it(standin_config):
+    """Started first, as the README's one-liner does: the pump can answer its parameter
+    service before /clock has a publisher, and the controller used to take that gap for
+    'the twin left the ROS graph' (4 of 10 runs exited 1 within 3 s). It must wait for the
+    twin, keep running while the twin runs, and exit 1 with a message once it stops."""
+    cfg = load_config(standin_config)
+    ctrl = subprocess.Popen(
+        [sys.executable, str(EXAMPLE), str(TARGET_N), "--config", str(standin_config)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=ros_environment(),
+    )
+    try:
+        with TwinLaunch(standin_config) as twin:
+            twin.start()
+            twin.wait_for(
+                lambda: twin.node.count_subscribers(cfg.topics.hydro_wrench.name) >= 2,
+                60.0,
+                "the controller",
+            )
+            assert twin.run_until(3.0).ok
+            assert ctrl.poll() is None, ctrl.communicate()[1]  # still there while the twin runs
+            twin.stop()
+            _, err = ctrl.communicate(timeout=60)
+    finally:
+        if ctrl.poll() is None:
+            ctrl.kill()
+            ctrl.wait()
+    assert ctrl.returncode == 1
+    assert "pump:" in err, err  # it did find the twin
     assert "the twin left the ROS graph" in err or "/clock has not advanced" in err, err
     assert "Traceback" not in err
