@@ -27,8 +27,10 @@ move with V_kin, perturbation potential phi, fluid velocity V_inf + grad phi.
   rows enter the right-hand side, their potential at the thick collocation points smoothed
   over ``smoothing`` (:func:`._kernels.doublet_potential`), their velocity at the lattice
   points with their grown cores. The free wake moves with :class:`.flow.Flow`.
-* Loads, pressure and added mass: :mod:`.surface_loads`; dmu/dt by BDF2 on the last three
-  steps (:func:`backward_rate`).
+* Loads, pressure and added mass: :mod:`.solver_loads` (formulas in :mod:`.surface_loads`);
+  dmu/dt by BDF2 on the last three steps (:func:`backward_rate`).
+* Symmetry: a mesh that is its own mirror image about z = 0, moving symmetrically, is
+  solved for one panel of each mirror pair (:mod:`.mirror`), the same solution to rounding.
 """
 
 from __future__ import annotations
@@ -36,14 +38,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.linalg import lu_factor, lu_solve
-from threadpoolctl import ThreadpoolController
 
 from fishtail_twin.core.hydro import _kernels as K
-from fishtail_twin.core.hydro import surface_loads as SL
 from fishtail_twin.core.hydro.flow import Flow, keep_outside
 from fishtail_twin.core.hydro.geometry import Mesh, check_vertices
+from fishtail_twin.core.hydro.group_cache import GroupPointVelocity, on_edges
 from fishtail_twin.core.hydro.influence import InfluenceBlocks
+from fishtail_twin.core.hydro.linear import lu_factor, lu_solve
+from fishtail_twin.core.hydro.mirror import Mirror, find_mirror, reflected
+from fishtail_twin.core.hydro.solver_loads import SolverLoads
 from fishtail_twin.core.hydro.step import HydroResult, StepInput, backward_rate
 from fishtail_twin.core.hydro.wake import (
     SHED_FRACTION,
@@ -55,17 +58,12 @@ from fishtail_twin.core.hydro.wake import (
 )
 from fishtail_twin.errors import HydroError
 
-#: BLAS runs single-threaded for our small dense solves (N ~ 300-1000): measured here,
-#: OpenBLAS's 2 threads on a loaded 2-core machine took 1-350 ms for one N = 300 LU
-#: factorization, 1 thread 0.9-26 ms.
-_BLAS = ThreadpoolController()
-
 __all__ = ["StepInput", "HydroResult", "PanelSolver", "backward_rate", "WakeState"]
 
 # StepInput, HydroResult and backward_rate live in .step (the solver's input and output)
 
 
-class PanelSolver:
+class PanelSolver(SolverLoads):
     """Unsteady panel method on a fixed mesh topology (thick panels first, then thin).
 
     Args:
@@ -88,6 +86,10 @@ class PanelSolver:
         rigid_groups: (Np,) int64 rigid group of each panel (-1: deforms). The caller
             promises that panels of one group >= 0 only ever move rigidly together, so their
             mutual influence blocks are computed once and kept.
+        mirror: solve for one panel of each mirror pair about z = 0 (:mod:`.mirror`):
+            None (default) when the mesh is its own image and as long as every step is
+            symmetric (checked), True to require it (HydroError if the mesh is not
+            symmetric), False never.
     """
 
     def __init__(
@@ -107,6 +109,7 @@ class PanelSolver:
         shed_fraction: float = SHED_FRACTION,
         smoothing: float = 0.0,
         wake_fade_rows: int = 0,
+        mirror: bool | None = None,
     ) -> None:
         self.mesh = mesh
         self.rho = float(rho)
@@ -139,7 +142,6 @@ class PanelSolver:
             else np.ascontiguousarray(rigid_groups, dtype=np.int64)
         )
         self.rigid_groups = groups
-        self.blocks = InfluenceBlocks(mesh, groups, self.far_field_ratio)
         self.segments = mesh.segments()
         self._bound = np.flatnonzero(self.segments.thin & ~self.segments.trailing)
         inc = self.segments.incidence[self._bound].tocsr()
@@ -155,6 +157,40 @@ class PanelSolver:
         nbr = mesh.neighbors[: self.nb]
         self._thick_nbr = np.where(nbr < self.nb, nbr, -1)
         self._lattice_te = bool(mesh.n_te) and bool((mesh.te_lower < 0).all())
+        self.mirror: Mirror | None = None
+        if mirror is not False and self.free_stream[2] == 0.0:
+            self.mirror = find_mirror(mesh, self.segments)
+        if mirror is True and self.mirror is None:
+            raise HydroError(
+                "mirror=True: the mesh (or the free stream) is not symmetric about z = 0"
+            )
+        self._set_rows()
+
+    def _set_rows(self) -> None:
+        """Influence blocks and load points for all panels, or for one of each mirror pair."""
+        m, groups = self.mirror, self.rigid_groups
+        self.blocks = InfluenceBlocks(
+            self.mesh, groups, self.far_field_ratio, None if m is None else m.rows
+        )
+        # the vortex-force points whose velocity is summed: all, or with a mirror one of
+        # each pair whose points are both off the closed body's edges (the rest: both)
+        bound, n = self._bound, self._bound.size
+        self._load_pairs = None
+        evaluated = np.arange(n)
+        if m is not None and n:
+            pos = np.full(self.segments.ends.shape[0], -1, dtype=np.int64)
+            pos[bound] = np.arange(n)
+            image = pos[m.segment[bound]]
+            mid = self.mesh.vertices[self.segments.ends[bound]].mean(axis=1)
+            thick = self.mesh.corners()[: self.nb]
+            edge = np.asarray(on_edges(thick, mid).any(axis=1)) if self.nb else np.zeros(n, bool)
+            mirrored = ~edge & ~edge[image] & (image > np.arange(n))
+            evaluated = np.flatnonzero(~np.isin(np.arange(n), image[mirrored]))
+            rep = np.searchsorted(evaluated, np.flatnonzero(mirrored))
+            self._load_pairs = evaluated, rep, image[mirrored]
+        self._load_points = GroupPointVelocity.for_segments(
+            self.mesh, self.segments, groups, bound[evaluated], self._seg_panel[evaluated]
+        )
 
     # ------------------------------------------------------------------ pieces
     def fade_weights(self, n_rows: int) -> np.ndarray:
@@ -181,7 +217,9 @@ class PanelSolver:
         """The velocity field of a solved step (:class:`.flow.Flow`)."""
         nb = self.nb
         n_rows = 0 if wake is None else wake.n_rows
-        radii = self.core_radii(wake.mu, wake.age) if n_rows else np.zeros((0, 0))
+        radii = (
+            np.zeros((0, 0)) if wake is None or not n_rows else self.core_radii(wake.mu, wake.age)
+        )
         return Flow(
             self.free_stream,
             self.far_field_ratio,
@@ -195,6 +233,7 @@ class PanelSolver:
             wake,
             self.fade_weights(n_rows),
             radii,
+            1e-6 * float(np.median(pdata[:nb, 7])) if nb else 0.0,
         )
 
     def _wake_lines(self, inp: StepInput, previous: WakeState | None, corners, pdata):
@@ -206,7 +245,11 @@ class PanelSolver:
         dt = inp.t - previous.t
         if not dt > 0:
             raise HydroError(f"time must increase: t = {inp.t} after {previous.t}")
-        old = previous.lines[1:] + previous.line_velocity[1:] * dt
+        # the lines that survive (the next-to-newest line first); the oldest is dropped
+        old = (
+            previous.lines[1 : self.wake_max_rows]
+            + previous.line_velocity[1 : self.wake_max_rows] * dt
+        )
         if old.shape[0]:  # the last newest line moves on to its interval's midpoint age
             f = self.shed_fraction
             old[0] += (0.5 - f) / f * (previous.lines[1] - previous.lines[0])
@@ -243,28 +286,32 @@ class PanelSolver:
 
     def _solve(self, inp, previous, corners, pdata, targets, wake) -> HydroResult:
         mesh, nb = self.mesh, self.nb
+        if self.mirror is not None and not self.mirror.step_is_symmetric(inp, previous):
+            self.mirror = None  # for good: the blocks are rebuilt for every panel
+            self._set_rows()
         vpanel = inp.velocity[mesh.panels].mean(axis=1)
         normals = pdata[:, 3:6]
         sigma = np.zeros(mesh.n_panels)
         sigma[:nb] = np.einsum("ij,ij->i", normals[:nb], vpanel[:nb] - self.free_stream)
-        self.blocks.update(corners, pdata, targets)
+        blocks = self.blocks
+        blocks.update(corners, pdata, targets)
         lines, mu_old, age_old = wake if wake is not None else (None, None, None)
         old_cores = old_weight = None
-        if mu_old is not None and mu_old.shape[0]:
+        if mu_old is not None and age_old is not None and mu_old.shape[0]:
             old_cores = self.core_radii(mu_old, age_old)
             old_weight = self.fade_weights(mu_old.shape[0] + 1)[1:]
-        a, rhs = self.blocks.system(
-            pdata, targets, lines, mu_old, old_cores, old_weight, self.smoothing
-        )
-        rhs[:nb] -= self.blocks.src @ sigma[:nb]
+        a, rhs = blocks.system(pdata, targets, lines, mu_old, old_cores, old_weight, self.smoothing)
+        nrb, rf = blocks.thick_rows.size, blocks.thin_rows
+        rhs[:nrb] -= blocks.src @ sigma[:nb]
         if self.nf:
-            v_col = mesh.bilinear(inp.velocity[mesh.panels[nb:]], mesh.colloc_uv[nb:])
-            rhs[nb:] += np.einsum("ij,ij->i", targets[:, 3:6], v_col - self.free_stream)
+            v_col = mesh.bilinear(inp.velocity[mesh.panels[nb + rf]], mesh.colloc_uv[nb + rf])
+            rhs[nrb:] += np.einsum("ij,ij->i", targets[rf, 3:6], v_col - self.free_stream)
             if nb:
-                rhs[nb:] -= self.blocks.vn_src @ sigma[:nb]
-        with _BLAS.limit(limits=1, user_api="blas"):
-            lu = lu_factor(a, check_finite=False)
-            mu = lu_solve(lu, rhs, check_finite=False)
+                rhs[nrb:] -= blocks.vn_src @ sigma[:nb]
+        m = self.mirror
+        lu = lu_factor(a if m is None else m.reduce_columns(a))
+        mu = lu_solve(lu, rhs)
+        mu = mu if m is None else m.expand(mu)
         v_ref = self._check_strengths(inp, mu, vpanel, previous)
         history = []
         if previous is not None:
@@ -274,12 +321,24 @@ class PanelSolver:
         dmu_dt = backward_rate(mu, inp.t, history)
         state = self._wake_state(inp, previous, lines, mu, mu_old, age_old, v_ref)
         flow = self.flow(inp.vertices, corners, pdata, sigma, mu, state)
-        loads = self._loads(inp, pdata, targets, sigma, mu, dmu_dt, flow)
+        loads = self._loads(inp, pdata, vpanel, sigma, mu, dmu_dt, flow)
         added_mass = jac_p = jac_s = None
         if inp.jacobian is not None:
             added_mass, jac_p, jac_s = self._added_mass(inp, pdata, targets, lu)
         if self.free_wake and mesh.n_te:
-            vel = flow.velocity(state.lines.reshape(-1, 3)).reshape(state.lines.shape)
+            # only the lines the next step moves: not line 0 (the trailing edge, placed
+            # anew) nor a line that the next step drops (wake_max_rows); those keep V_inf
+            vel = state.line_velocity.copy()
+            rows = slice(1, self.wake_max_rows)
+            if m is None:
+                moved = state.lines[rows]
+                vel[rows] = flow.velocity(moved.reshape(-1, 3)).reshape(moved.shape)
+            else:  # one line point of each mirror pair
+                cols = m.line_points
+                moved = np.ascontiguousarray(state.lines[rows][:, cols])
+                v = flow.velocity(moved.reshape(-1, 3)).reshape(moved.shape)
+                full = reflected(v.swapaxes(0, 1), cols, m.te_point[cols], vel.shape[1])
+                vel[rows] = full.swapaxes(0, 1)
             if not np.isfinite(vel).all():
                 raise HydroError(f"non-finite wake velocity at t = {inp.t}")
             state = WakeState(**{**state.__dict__, "line_velocity": vel})
@@ -299,65 +358,6 @@ class PanelSolver:
             wake=state,
             **loads,
         )
-
-    def _loads(self, inp, pdata, targets, sigma, mu, dmu_dt, flow: Flow) -> dict:
-        """Pressure, panel forces and the lattice's vortex forces (:mod:`.surface_loads`)."""
-        mesh, nb, rho = self.mesh, self.nb, self.rho
-        normals = pdata[:, 3:6]
-        vpanel = inp.velocity[mesh.panels].mean(axis=1)
-        force = np.zeros((mesh.n_panels, 3))
-        pressure = np.zeros(mesh.n_panels)
-        surface_velocity = np.zeros((mesh.n_panels, 3))
-        if nb:
-            v_rel = vpanel[:nb] - self.free_stream
-            p_b, gphi = SL.thick_pressure(
-                pdata[:nb], mu[:nb], sigma[:nb], dmu_dt[:nb], v_rel, self._thick_nbr, rho
-            )
-            pressure[:nb] = p_b
-            force[:nb] = -(p_b * pdata[:nb, 6])[:, None] * normals[:nb]
-            surface_velocity[:nb] = gphi + self.free_stream
-        ends = self.segments.ends[self._bound]
-        a, b = inp.vertices[ends[:, 0]], inp.vertices[ends[:, 1]]
-        mid = 0.5 * (a + b)
-        v_seg = 0.5 * (inp.velocity[ends[:, 0]] + inp.velocity[ends[:, 1]])
-        seg_force = np.zeros((0, 3))
-        if self.nf:
-            v = flow.velocity(mid, body_core=0.0)  # exact: the Neumann system's field
-            gamma = self._bound_inc @ mu
-            seg_force = SL.vortex_force(gamma, b - a, v, v_seg, rho)
-            surface_velocity[nb:] = np.nan  # two-sided on a sheet: not one surface value
-            force[nb:] = SL.ring_unsteady_force(pdata[nb:], dmu_dt[nb:], rho)
-            share = np.zeros((mesh.n_panels, 3))
-            np.add.at(share, self._seg_panel, 0.5 * seg_force)
-            along = np.einsum("ij,ij->i", force[nb:] + share[nb:], normals[nb:])
-            pressure[nb:] = -along / pdata[nb:, 6]
-        return {
-            "surface_velocity": surface_velocity,
-            "pressure": pressure,
-            "force": force,
-            "seg_force": seg_force,
-            "seg_center": mid,
-            "seg_velocity": v_seg,
-        }
-
-    def _added_mass(self, inp, pdata, targets, lu):
-        """Added-mass matrix and the load points' Jacobians (:mod:`.surface_loads`)."""
-        mesh, nb = self.mesh, self.nb
-        normals = pdata[:, 3:6]
-        jac_p = inp.jacobian[mesh.panels].mean(axis=1)  # (Np, 3, ndof)
-        ends = self.segments.ends[self._bound]
-        jac_s = 0.5 * (inp.jacobian[ends[:, 0]] + inp.jacobian[ends[:, 1]])
-        nj = np.einsum("ij,ijk->ik", normals, jac_p)  # (Np, ndof)
-        b = np.zeros_like(nj)
-        b[:nb] = -(self.blocks.src @ nj[:nb])
-        if self.nf:
-            jc = mesh.bilinear(inp.jacobian[mesh.panels[nb:]], mesh.colloc_uv[nb:])
-            b[nb:] = np.einsum("ij,ijk->ik", targets[:, 3:6], jc)
-            if nb:
-                b[nb:] -= self.blocks.vn_src @ nj[:nb]
-        with _BLAS.limit(limits=1, user_api="blas"):
-            dmu = lu_solve(lu, b, check_finite=False)
-        return SL.added_mass_matrix(nj, pdata[:, 6], dmu, self.rho), jac_p, jac_s
 
     def _check_strengths(self, inp, mu, vpanel, previous) -> float:
         if not np.isfinite(mu).all():
@@ -381,15 +381,19 @@ class PanelSolver:
         """The wake after this step, convected with V_inf (the free wake's velocity is
         filled in by the caller)."""
         mesh = self.mesh
-        hist = (None, float("nan")) if previous is None else (previous.mu_body, previous.t)
+        mu_prev, t_prev = (
+            (None, float("nan")) if previous is None else (previous.mu_body, previous.t)
+        )
         if not mesh.n_te:
             empty = np.zeros((0, 0, 3))
-            return WakeState(inp.t, empty, np.zeros((0, 0)), np.zeros(0), empty, mu, *hist, v_ref)
+            return WakeState(
+                inp.t, empty, np.zeros((0, 0)), np.zeros(0), empty, mu, mu_prev, t_prev, v_ref
+            )
         low = np.where(mesh.te_lower >= 0, mu[np.maximum(mesh.te_lower, 0)], 0.0)
         mu_new = np.concatenate([(mu[mesh.te_upper] - low)[None], mu_old])
         age = np.concatenate([[0.0], age_old])
         vel = np.broadcast_to(self.free_stream, lines.shape).copy()
-        return WakeState(inp.t, lines, mu_new, age, vel, mu, *hist, v_ref)
+        return WakeState(inp.t, lines, mu_new, age, vel, mu, mu_prev, t_prev, v_ref)
 
     def solve_steady(self, vertices: np.ndarray, wake_length: float) -> HydroResult:
         """Steady solution with a flat wake of one long row along V_inf (K&P §12.5).

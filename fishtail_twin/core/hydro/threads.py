@@ -5,7 +5,7 @@ from __future__ import annotations
 import contextlib
 from collections.abc import Iterator
 
-__all__ = ["set_solver_threads", "solver_threads"]
+__all__ = ["set_solver_threads", "solver_threads", "one_blas_thread"]
 
 
 def set_solver_threads(n: int) -> None:
@@ -19,7 +19,7 @@ def set_solver_threads(n: int) -> None:
     import numba
     from threadpoolctl import threadpool_limits
 
-    numba.set_num_threads(min(int(n), numba.config.NUMBA_NUM_THREADS))
+    numba.set_num_threads(min(int(n), _numba_max_threads()))
     threadpool_limits(limits=int(n), user_api="blas")
 
 
@@ -30,9 +30,43 @@ def solver_threads(n: int) -> Iterator[None]:
     from threadpoolctl import threadpool_limits
 
     before = numba.get_num_threads()
-    numba.set_num_threads(min(int(n), numba.config.NUMBA_NUM_THREADS))
+    numba.set_num_threads(min(int(n), _numba_max_threads()))
     try:
         with threadpool_limits(limits=int(n), user_api="blas"):
             yield
     finally:
         numba.set_num_threads(before)
+
+
+_BLAS_LIBS: list | None = None
+
+
+@contextlib.contextmanager
+def one_blas_thread() -> Iterator[None]:
+    """Run a block with BLAS on one thread (the panel solver's small dense LU solves).
+
+    The same as ``threadpool_limits(1, "blas")`` but it asks and sets the BLAS libraries
+    directly (found once per process), a few microseconds instead of about 0.1 ms per
+    call, and only touches them when they are not on one thread already.
+    """
+    global _BLAS_LIBS
+    if _BLAS_LIBS is None:
+        from threadpoolctl import ThreadpoolController
+
+        _BLAS_LIBS = ThreadpoolController().select(user_api="blas").lib_controllers
+    changed = [(lib, n) for lib in _BLAS_LIBS if (n := lib.get_num_threads()) != 1]
+    for lib, _ in changed:
+        lib.set_num_threads(1)
+    try:
+        yield
+    finally:
+        for lib, n in changed:
+            lib.set_num_threads(n)
+
+
+def _numba_max_threads() -> int:
+    """NUMBA_NUM_THREADS, the most threads numba may use (its config module sets its
+    attributes at import, which a type checker cannot see)."""
+    import numba
+
+    return int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
