@@ -84,7 +84,6 @@ class HydroNode(Node):
         assert water is not None  # hydro.model is one of HYDRO_MODELS (panel, standin)
         self.water: HydroModel = water
         self.get_logger().info(f"water model: {hydro.model} ({type(self.water).__name__})")
-        self._warm_up(cfg, hydro.model)
         self.steps = 0
         self.step_timer = StepTimer()  # wall time of each water-model step
         self.splits = Splits()  # where the time per step goes (bench `ros`)
@@ -109,15 +108,6 @@ class HydroNode(Node):
         self._out_wrench = prebuilt.WrenchOut()
         topics.subscription(self, t.joint_states, self._on_joint_states)
         topics.subscription(self, t.joint_accelerations, self._on_qdd)
-
-    def _warm_up(self, cfg: TwinConfig, model: str) -> None:
-        """One step of a throw-away water model, so that numba's cache load and the first
-        calls (about 0.5 s for the panel method) happen before sim time starts rather than
-        in step 0, which would put a real-time run half a second behind from its start.
-        The model that runs is untouched (the kernels keep no state)."""
-        scratch = make_water(cfg, model)
-        if scratch is not None:
-            scratch.step(self.chain.kinematics(self.chain.initial_state(0.0)))
 
     def _on_joint_states(self, msg: JointState) -> None:
         with self.splits.section("callback"):
