@@ -61,7 +61,7 @@ def test_volume_is_the_shapes_and_the_coarse_mesh_holds_about_ten_percent_less(c
     # inscribed polyhedra converge from below at second order: Richardson from 3x and 6x
     extrapolated = v6 + (v6 - v3) / 3.0
     np.testing.assert_allclose(extrapolated, geometry.closed_volume_m3, rtol=1e-3)
-    # the default mesh (6 fore-body rings) holds 10.5 % less than the closed shape
+    # the default mesh (6 fore-body rings) holds 10.6 % less than the closed shape
     assert 0.09 < 1.0 - v1 / geometry.closed_volume_m3 < 0.12
 
 
