@@ -86,9 +86,9 @@ def run(args: argparse.Namespace) -> int:
 #: (row key, scale, heading, format) of the study tables: clamped and free-swimming runs.
 _COLUMNS = {
     False: [
-        ("mean_thrust_N", 1e3, "mean thrust [mN]", ".3f"),
-        ("thrust_amplitude_N", 1e3, "thrust ampl. [mN]", ".3f"),
-        ("side_force_amplitude_N", 1e3, "side-force ampl. [mN]", ".3f"),
+        ("mean_thrust_n", 1e3, "mean thrust [mN]", ".3f"),
+        ("thrust_amplitude_n", 1e3, "thrust ampl. [mN]", ".3f"),
+        ("side_force_amplitude_n", 1e3, "side-force ampl. [mN]", ".3f"),
         ("tip_amplitude_m", 1e3, "tip ampl. [mm]", ".2f"),
     ],
     True: [
@@ -197,13 +197,13 @@ def write_water_study(out: Path, rows: list[dict]) -> Path:
     ]
     prev = None
     for r in rows:
-        t = r["mean_thrust_N"]
+        t = r["mean_thrust_n"]
         same = prev is not None and prev["speed_m_s"] == r["speed_m_s"]
-        change = f"{100 * (t / prev['mean_thrust_N'] - 1):+.2f} %" if same else "-"
+        change = f"{100 * (t / prev['mean_thrust_n'] - 1):+.2f} %" if prev and same else "-"
         lines.append(
             f"| {r['speed_m_s']:g} | {r['scale']:g} | {r['panels']} | {1e3 * t:.3f} | {change} "
-            f"| {1e3 * r['side_force_half_ptp_N']:.1f} "
-            f"| {1e3 * r['joint_torque_half_ptp_Nm'][-1]:.3f} "
+            f"| {1e3 * r['side_force_half_ptp_n']:.1f} "
+            f"| {1e3 * r['joint_torque_half_ptp_nm'][-1]:.3f} "
             f"| {r['added_mass_diag'][0]:.4e} | {r['added_mass_diag'][-1]:.4e} "
             f"| {r['s_per_step']:.3f} |"
         )

@@ -236,7 +236,7 @@ def _print_summary(cfg, case, s: dict) -> None:
         f"{s['heading_change_rad']:.4f} rad, lateral drift {s['lateral_drift_m'] * 1e3:.1f} mm"
     )
     print(
-        f"  thrust / drag    {s['mean_thrust_N'] * 1e3:9.3f} / {s['mean_drag_N'] * 1e3:.3f} mN; "
+        f"  thrust / drag    {s['mean_thrust_n'] * 1e3:9.3f} / {s['mean_drag_n'] * 1e3:.3f} mN; "
         f"cost of transport {s['cost_of_transport_J_per_kg_m']:.3g} J/(kg m)"
     )
     print(

@@ -10,12 +10,15 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 from fishtail_twin.config import TwinConfig
 from fishtail_twin.core.hydro.loads import HydroModel
-from fishtail_twin.core.twin import Twin, TwinRecord, summarize
+from fishtail_twin.core.twin import CycleStats, Twin, TwinRecord, summarize
 from fishtail_twin.errors import InputError
+
+if TYPE_CHECKING:
+    from fishtail_twin.core.swim.scenario import SwimCaseResult
 
 __all__ = [
     "WATER_MODELS",
@@ -70,11 +73,19 @@ class Case:
     mode: str = "clamped"  # one of MODES
 
 
+class RunStats(CycleStats):
+    """The ``simulate --json`` keys: the cycle statistics and the run's cost."""
+
+    steps: int
+    wall_time_s: float
+    real_time_factor: float
+
+
 @dataclass
 class CaseResult:
     """Statistics (the ``simulate --json`` keys), the time series and the finished twin."""
 
-    stats: dict[str, Any]
+    stats: RunStats
     record: TwinRecord
     twin: Twin
 
@@ -135,7 +146,7 @@ def case_steps(cfg: TwinConfig, case: Case) -> int:
 
 def run_case(
     cfg: TwinConfig, case: Case, progress: Callable[[int], None] | None = None
-) -> CaseResult:
+) -> CaseResult | SwimCaseResult:
     """Run one case and return its statistics and time series."""
     if case.mode == "swim":
         from fishtail_twin.core.swim.scenario import run_swim_case
@@ -152,8 +163,8 @@ def run_case(
     t0 = time.perf_counter()
     rec = twin.run(duration, progress=progress)
     wall = time.perf_counter() - t0
-    stats: dict[str, Any] = summarize(rec, cfg.pump.frequency_hz, drop)
-    stats.update(
+    stats = RunStats(
+        **summarize(rec, cfg.pump.frequency_hz, drop),
         steps=len(rec.t),
         wall_time_s=wall,
         real_time_factor=(rec.t[-1] / wall) if wall > 0 else math.inf,

@@ -98,7 +98,7 @@ def run_study(
     cases = study_cases(cfg, study)
     pairs = [(c, dataclasses.replace(case, cycles=cycles, mode=mode)) for _, _, c, case in cases]
     rows = run_cases(pairs, jobs=jobs, progress=progress)
-    key = "mean_speed_mps" if mode == "swim" else "mean_thrust_N"
+    key = "mean_speed_mps" if mode == "swim" else "mean_thrust_n"
     prev = None
     for (param, value, _, _), row in zip(cases, rows, strict=True):
         row["parameter"], row["value"] = param, value

@@ -23,8 +23,8 @@ import dataclasses
 from collections.abc import Callable
 
 from fishtail_twin.config import TwinConfig
-from fishtail_twin.core.scenario import Case, CaseResult, transient_cycles
-from fishtail_twin.core.swim.scenario import run_swim_case
+from fishtail_twin.core.scenario import Case, transient_cycles
+from fishtail_twin.core.swim.scenario import SwimCaseResult, run_swim_case
 
 __all__ = ["AUTO_RELEASE_CYCLES", "probe_cycles", "probe_cruise_speed", "run_from_cruise"]
 
@@ -55,7 +55,7 @@ def run_from_cruise(
     release_cycles: float | None = AUTO_RELEASE_CYCLES,
     probe: float | None = None,
     progress: Callable[[int], None] | None = None,
-) -> tuple[CaseResult, float]:
+) -> tuple[SwimCaseResult, float]:
     """Steps 1-3 above: the run proper and its starting speed U_0 (m/s).
 
     Args:

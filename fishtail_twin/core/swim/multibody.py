@@ -120,8 +120,6 @@ class _FreeIntegrator(Chain):
         self.damping[3:, 3:] = chain.damping
         self.torque_coeffs = np.zeros((n, chain.torque_coeffs.shape[1]))
         self.torque_coeffs[3:] = chain.torque_coeffs
-        self._alpha_m, self._alpha_f = chain._alpha_m, chain._alpha_f
-        self._gamma, self._beta = chain._gamma, chain._beta
         self._fish = fish
         assert nj == n - 3
 

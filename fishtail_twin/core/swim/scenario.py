@@ -8,17 +8,27 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 from typing import Any
 
 from fishtail_twin.config import TwinConfig
-from fishtail_twin.core.scenario import Case, CaseResult, case_steps, configure, transient_cycles
+from fishtail_twin.core.scenario import Case, case_steps, configure, transient_cycles
 from fishtail_twin.core.swim.body import body_geometry
 from fishtail_twin.core.swim.stats import summarize_swim
-from fishtail_twin.core.swim.twin import SwimTwin
+from fishtail_twin.core.swim.twin import SwimRecord, SwimTwin
 from fishtail_twin.core.swim.water import make_swim_water
 from fishtail_twin.errors import InputError
 
-__all__ = ["run_swim_case", "check_swim_case"]
+__all__ = ["run_swim_case", "check_swim_case", "SwimCaseResult"]
+
+
+@dataclass
+class SwimCaseResult:
+    """Statistics (the ``swim --json`` keys), the time series and the finished free twin."""
+
+    stats: dict[str, Any]
+    record: SwimRecord
+    twin: SwimTwin
 
 
 def check_swim_case(cfg: TwinConfig, case: Case) -> TwinConfig:
@@ -48,7 +58,7 @@ def check_swim_case(cfg: TwinConfig, case: Case) -> TwinConfig:
     return run_cfg
 
 
-def run_swim_case(cfg: TwinConfig, case: Case, progress=None) -> CaseResult:
+def run_swim_case(cfg: TwinConfig, case: Case, progress=None) -> SwimCaseResult:
     """Run one free-swimming case; its statistics (:mod:`.stats`), record and twin."""
     cfg = check_swim_case(cfg, case)
     drop = transient_cycles(cfg)
@@ -80,4 +90,4 @@ def run_swim_case(cfg: TwinConfig, case: Case, progress=None) -> CaseResult:
         wall_time_s=wall,
         real_time_factor=(rec.t[-1] / wall) if wall > 0 else math.inf,
     )
-    return CaseResult(stats, rec, twin)
+    return SwimCaseResult(stats, rec, twin)

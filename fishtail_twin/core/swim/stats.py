@@ -13,7 +13,7 @@ last one when only one follows the start-up cycles):
   ``lateral_drift_m`` = world y at the end (sideways of the initial heading, +y = left).
 * ``cost_of_transport_J_per_kg_m`` = mean actuator power / (mass x mean speed), the
   actuator power being the pressure torques' tau_p . qdot (the pump's mechanical output).
-* ``lighthill_thrust_N`` and ``lighthill_speed_mps``, the outside anchor: Lighthill's
+* ``lighthill_thrust_n`` and ``lighthill_speed_mps``, the outside anchor: Lighthill's
   elongated-body estimate of the mean thrust at the tail's own kinematics (Lighthill,
   "Aquatic animal propulsion of high hydromechanical efficiency", J. Fluid Mech. 44
   (1970) 265), Tbar_L = 1/2 m [<(dh/dt)^2> - U^2 <(dh/dx)^2>] at the trailing edge,
@@ -30,7 +30,7 @@ last one when only one follows the start-up cycles):
   ``cruise_speed_estimate_mps``, the speed at which the drag model alone would balance the
   thrust the fish felt, Dbar + M du/dt (exact if the thrust does not depend on the speed;
   a good start for another run with ``initial_speed_m_s`` and ``release_time_s``).
-* ``mean_thrust_N`` and ``mean_drag_N``: the water's mean force and the drag's along the
+* ``mean_thrust_n`` and ``mean_drag_n``: the water's mean force and the drag's along the
   mean path (world frame; the recoil makes the heading oscillate, and the body-frame x
   force averages to something else by <psi F_y>, not small against the thrust). The
   water's force is the panel method's at each t_k, whose added-mass part uses the
@@ -202,13 +202,13 @@ def summarize_swim(
         "lateral_drift_m": float(rec["y_m"][-1]),
         "distance_m": float(np.hypot(rec["x_m"][-1], rec["y_m"][-1])),
         "cost_of_transport_J_per_kg_m": power / (mass_kg * speed) if speed > 0 else float("nan"),
-        "mean_actuator_power_W": power,
-        "mean_power_to_water_W": float(np.mean(rec["power_w"][w])),
-        "mean_thrust_N": thrust,
-        "mean_drag_N": resist,
+        "mean_actuator_power_w": power,
+        "mean_power_to_water_w": float(np.mean(rec["power_w"][w])),
+        "mean_thrust_n": thrust,
+        "mean_drag_n": resist,
         "thrust_drag_imbalance": net / resist if resist > 0 else float("nan"),
         "cruise_speed_estimate_mps": drag.speed_for(resist + net) if drag is not None else None,
-        "lighthill_thrust_N": t_l,
+        "lighthill_thrust_n": t_l,
         "lighthill_speed_mps": u_l,
         "tip_amplitude_m": 0.5 * float(np.ptp(rec["tip_body_y_m"][w])),
         "speed_change_per_cycle": change,

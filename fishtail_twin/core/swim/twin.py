@@ -45,6 +45,7 @@ __all__ = ["SwimTwin", "SwimState", "SwimRecord", "swim_step", "swim_rest_force"
 def swim_rest_force(fish: FreeFish, state: ChainState, loads: SwimLoads) -> np.ndarray:
     """Q_rest = P(psi)^T (F + M_a alpha): the load less its added-mass part, in Q."""
     p = frame_matrix(float(state.q[2]), fish.n)
+    assert loads.generalized_added_mass is not None and loads.generalized_acceleration is not None
     rest = loads.generalized + loads.generalized_added_mass @ loads.generalized_acceleration
     return p.T @ rest
 

@@ -158,6 +158,7 @@ class SwimmingHydro(FishHydro):
         res = self.solver.solve(StepInput(float(kin.t), pos, vel, jac), moved)
         nu = _generalized_velocity(kin, body)
         alpha = backward_rate(nu, float(kin.t), history) + frame_acceleration(nu)
+        assert res.added_mass is not None  # the solver computes it from the Jacobian given
         full = loads_from_result(res, kin, self.geometry.panel_link, res.added_mass, alpha)
         loads = _swim_loads(full, alpha)
         self._qd_history_before = history

@@ -30,15 +30,22 @@ from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from fishtail_twin.config import RobotConfig, TopicsConfig, TopicSpec, TwinConfig, load_config
+from fishtail_twin.config import (
+    FoxgloveConfig,
+    RobotConfig,
+    TopicsConfig,
+    TopicSpec,
+    TwinConfig,
+    load_config,
+    load_named_section,
+)
 from fishtail_twin.errors import InputError
 from fishtail_twin.ros import topics as ros_topics
 from fishtail_twin.ros.foxglove.bridge import FoxgloveBridge
-from fishtail_twin.ros.foxglove.config import FoxgloveConfig, load_foxglove_config
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.spin import run_node
 
-__all__ = ["FoxgloveNode", "READER_DEPTH", "twin_topics", "split_cli_args", "main"]
+__all__ = ["FoxgloveNode", "READER_DEPTH", "twin_topics", "main"]
 
 #: Queue depth of the bridge's subscriptions (at least the topic's own depth).
 READER_DEPTH = 1000
@@ -46,13 +53,8 @@ READER_DEPTH = 1000
 
 def twin_topics(t: TopicsConfig, n_links: int) -> dict[str, TopicSpec]:
     """Every topic of ``topics.yaml`` by name, the link wrenches expanded to ``link_i``."""
-    import dataclasses
-
     out: dict[str, TopicSpec] = {}
-    for f in dataclasses.fields(t):
-        spec = getattr(t, f.name)
-        if not isinstance(spec, TopicSpec):
-            continue
+    for spec in t.specs():
         if spec is t.hydro_link_wrench:
             for i in range(n_links):
                 out[f"{spec.name}/link_{i + 1}"] = spec
@@ -179,32 +181,8 @@ class FoxgloveNode(Node):
         super().destroy_node()
 
 
-def split_cli_args(args: Sequence[str]) -> list[str]:
-    """``--host H``, ``--port N`` and ``--topics T ...`` (before ``--ros-args``) as
-    ``-p`` parameters after it, the form :mod:`fishtail_twin.cli.node` passes on."""
-    import argparse
-
-    args = list(args)
-    cut = args.index("--ros-args") if "--ros-args" in args else len(args)
-    parser = argparse.ArgumentParser(add_help=False, exit_on_error=False)
-    parser.add_argument("--host")
-    parser.add_argument("--port", type=int)
-    parser.add_argument("--topics", nargs="+")
-    try:
-        ns, unknown = parser.parse_known_args(args[:cut])
-    except argparse.ArgumentError as exc:
-        raise InputError(str(exc)) from None
-    if unknown:
-        raise InputError(f"unexpected argument {unknown[0]!r}; expected --host, --port, --topics")
-    params = [f"{k}:={v}" for k, v in (("host", ns.host), ("port", ns.port)) if v is not None]
-    if ns.topics:
-        params.append(f"topics:=[{', '.join(repr(n) for n in ns.topics)}]")
-    rest = args[cut:] or (["--ros-args"] if params else [])
-    return rest + [a for p in params for a in ("-p", p)]
-
-
 def main(args: Sequence[str] | None = None, cfg: TwinConfig | None = None) -> int:
     """Run the bridge node (``args``: ROS arguments)."""
     base = cfg or load_config()
-    load_foxglove_config(base.directory)  # a missing or bad foxglove.yaml: one-line error
+    load_named_section("foxglove", base.directory)  # a missing or bad foxglove.yaml: one-line error
     return run_node(lambda: FoxgloveNode(base.topics.namespace), args)

@@ -54,7 +54,7 @@ def self_propelled(coarse):
     twin's thrust at 0.25 m/s and the drag model), let go after 3 cycles, 12 cycles."""
     drag = Drag(coarse.robot, coarse.swim)
     towed = run_case(coarse, Case(cycles=4, speed_m_s=0.25, water="panel")).stats
-    guess = drag.speed_for(towed["mean_thrust_N"])
+    guess = drag.speed_for(towed["mean_thrust_n"])
     cfg = _variant(coarse, body_dofs=("surge",), initial_speed_m_s=guess, release_time_s=3.0)
     return run_swim_case(cfg, Case(cycles=12, mode="swim", water="panel")).stats, drag
 
@@ -70,7 +70,7 @@ def test_momentum_towed_thrust_at_the_self_propelled_speed_is_the_drag(coarse, s
     # the momentum change's net force is 0.1 % of the drag: U* is the cruising speed
     assert abs(stats["thrust_drag_imbalance"]) < 0.02, stats["thrust_drag_imbalance"]
     towed = run_case(coarse, Case(cycles=4, speed_m_s=u_star, water="panel")).stats
-    np.testing.assert_allclose(towed["mean_thrust_N"], -drag.surge(u_star)[0], rtol=0.03)
+    np.testing.assert_allclose(towed["mean_thrust_n"], -drag.surge(u_star)[0], rtol=0.03)
 
 
 @pytest.fixture(scope="module")
@@ -95,7 +95,7 @@ def test_recoil_cuts_the_thrust_several_times(free_fish, towed_at_free_speed):
     speed 0.0696 m/s, towed thrust 12.69 mN against a drag of 1.60 mN (x 7.9); tip
     amplitude 15.4 mm free, 22.6 mm clamped."""
     stats = free_fish[0]
-    ratio = towed_at_free_speed["mean_thrust_N"] / stats["mean_drag_N"]
+    ratio = towed_at_free_speed["mean_thrust_n"] / stats["mean_drag_n"]
     assert 5.0 < ratio < 11.0, ratio
     assert stats["tip_amplitude_m"] < 0.8 * towed_at_free_speed["tip_amplitude_m"]
 
@@ -109,7 +109,7 @@ def test_recoil_cuts_the_thrust_several_times(free_fish, towed_at_free_speed):
 def test_momentum_check_with_sway_and_yaw_free(free_fish, towed_at_free_speed):
     """The issue's momentum check applied to the 3-DOF fish (it holds for surge alone)."""
     np.testing.assert_allclose(
-        towed_at_free_speed["mean_thrust_N"], free_fish[0]["mean_drag_N"], rtol=0.03
+        towed_at_free_speed["mean_thrust_n"], free_fish[0]["mean_drag_n"], rtol=0.03
     )
 
 
