@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from fishtail_twin.config import TwinConfig
+from fishtail_twin.config import SwimConfig, TwinConfig
 from fishtail_twin.core.chain import ChainState
 from fishtail_twin.core.pump import Pump, PumpState
 from fishtail_twin.core.swim.multibody import FreeFish, frame_matrix
@@ -39,7 +39,40 @@ from fishtail_twin.core.swim.water import SwimLoads
 from fishtail_twin.core.twin import CouplingMemory, sim_time
 from fishtail_twin.errors import SimulationError
 
-__all__ = ["SwimTwin", "SwimState", "SwimRecord", "swim_step", "swim_rest_force"]
+__all__ = [
+    "SwimTwin",
+    "SwimState",
+    "SwimRecord",
+    "swim_step",
+    "swim_rest_force",
+    "check_divergence",
+    "is_surge_held",
+]
+
+
+def check_divergence(swim: SwimConfig, fish: ChainState) -> None:
+    """Stop a diverging run, naming the quantity, its limit and the time.
+
+    Raises:
+        SimulationError: the body speed or the yaw rate beyond ``swim.yaml``'s limits.
+    """
+    speed = float(np.hypot(fish.qd[0], fish.qd[1]))
+    if speed > swim.max_speed_m_s:
+        raise SimulationError(
+            f"free swimming diverged at t = {fish.t:.6f} s: body speed {speed:.4g} m/s "
+            f"> swim.yaml max_speed_m_s = {swim.max_speed_m_s:g}"
+        )
+    rate = abs(float(fish.qd[2]))
+    if rate > swim.max_yaw_rate_rad_s:
+        raise SimulationError(
+            f"free swimming diverged at t = {fish.t:.6f} s: yaw rate {rate:.4g} rad/s "
+            f"> swim.yaml max_yaw_rate_rad_s = {swim.max_yaw_rate_rad_s:g}"
+        )
+
+
+def is_surge_held(swim: SwimConfig, step: int, dt_ns: int) -> bool:
+    """Whether the step from t_k = ``step`` dt holds the surge (before ``release_time_s``)."""
+    return sim_time(step, dt_ns) < swim.release_time_s
 
 
 def swim_rest_force(fish: FreeFish, state: ChainState, loads: SwimLoads) -> np.ndarray:
@@ -195,7 +228,7 @@ class SwimTwin:
         water, loads = s.water, s.loads
         if water is not None and loads is None:
             loads = self._solve(water, s.fish)
-        held = sim_time(s.step, self.dt_ns) < self.cfg.swim.release_time_s
+        held = is_surge_held(self.cfg.swim, s.step, self.dt_ns)
         fish1, memory = swim_step(self.fish, s.fish, p1, loads, s.memory, self.dt, held)
         self._guard(fish1)
         loads1 = self._solve(water, fish1) if water is not None else None
@@ -203,20 +236,7 @@ class SwimTwin:
         return self.state
 
     def _guard(self, fish: ChainState) -> None:
-        """Stop a diverging run, naming the quantity, its limit and the time."""
-        sw = self.cfg.swim
-        speed = float(np.hypot(fish.qd[0], fish.qd[1]))
-        if speed > sw.max_speed_m_s:
-            raise SimulationError(
-                f"free swimming diverged at t = {fish.t:.6f} s: body speed {speed:.4g} m/s "
-                f"> swim.yaml max_speed_m_s = {sw.max_speed_m_s:g}"
-            )
-        rate = abs(float(fish.qd[2]))
-        if rate > sw.max_yaw_rate_rad_s:
-            raise SimulationError(
-                f"free swimming diverged at t = {fish.t:.6f} s: yaw rate {rate:.4g} rad/s "
-                f"> swim.yaml max_yaw_rate_rad_s = {sw.max_yaw_rate_rad_s:g}"
-            )
+        check_divergence(self.cfg.swim, fish)
 
     def run(
         self,
