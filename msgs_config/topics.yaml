@@ -53,3 +53,12 @@
     run_until:
       {name: /fishtail/sim/run_until, type: std_msgs/msg/Float64,
        reliability: reliable, durability: transient_local, depth: 1}
+    # Free swimming (dynamics node mode: free; docs/free_swimming.md): the fish's pose and
+    # twist, world -> fish_body (nav_msgs/Odometry, twist in fish_body), and the lockstep
+    # extra the hydro node rebuilds the free body from (stamped array, like the others).
+    odom:
+      {name: /fishtail/odom, type: nav_msgs/msg/Odometry,
+       reliability: reliable, durability: transient_local, depth: 50}
+    body_state:
+      {name: /fishtail/dynamics/body_state, type: std_msgs/msg/Float64MultiArray,
+       reliability: reliable, durability: transient_local, depth: 50}

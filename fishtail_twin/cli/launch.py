@@ -35,6 +35,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "realtime: sim time follows the wall clock",
     )
     parser.add_argument("--composed", action="store_true", help="all nodes in this process")
+    parser.add_argument(
+        "--free",
+        action="store_true",
+        help="free swimming: the dynamics node's mode: free (swim.yaml; odometry on "
+        "/fishtail/odom)",
+    )
     add_foxglove_arguments(parser)
     parser.add_argument(
         "--domain-id",
@@ -86,6 +92,7 @@ def run(args: argparse.Namespace) -> int:
                 foxglove_host=args.foxglove_host,
                 foxglove_port=args.foxglove_port,
                 domain_id=args.domain_id,
+                free=args.free,
                 on_progress=progress,
                 on_start=started,
             )

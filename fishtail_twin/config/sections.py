@@ -286,6 +286,8 @@ class TopicsConfig(Section):
     joint_accelerations: TopicSpec = param("", "lockstep extra: qdd (stamped array)")
     hydro_added_mass: TopicSpec = param("", "lockstep extra: M_a (stamped array)")
     run_until: TopicSpec = param("", "lockstep control: advance sim time to this (s)")
+    odom: TopicSpec = param("", "free mode: pose and twist of fish_body in world (odometry)")
+    body_state: TopicSpec = param("", "free mode, lockstep extra: body X, Y, psi and rates")
 
     def specs(self) -> list[TopicSpec]:
         """Every topic of the file, in the file's order."""

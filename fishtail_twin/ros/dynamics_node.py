@@ -20,6 +20,11 @@ launcher (nodes started by hand, e.g. on several machines), ``-p run_until_s:=60
 ``inf``) starts it at once: the handshake topics are transient_local, so nodes that come
 up later still get the step in flight.
 
+``mode`` (node parameter, ``clamped`` default): ``free`` frees the fore body in the plane
+(the free fish of :mod:`fishtail_twin.core.swim`, ``swim.yaml``); the step is the same
+handshake on 3 + N coordinates plus the body state and the odometry, see
+:mod:`fishtail_twin.ros.free_swim`.
+
 ``time_mode`` (node parameter, ``lockstep`` default): ``realtime`` paces step 1 so that t_k is
 published no earlier than t_k after the start on the wall clock (steady clock); when the
 twin cannot keep up it logs the measured lag, at most once a second. In both modes
@@ -41,12 +46,20 @@ from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64, Float64MultiArray
 
-from fishtail_twin.config import ChainConfig, RobotConfig, TopicsConfig, TwinConfig, load_config
+from fishtail_twin.config import (
+    ChainConfig,
+    RobotConfig,
+    SwimConfig,
+    TopicsConfig,
+    TwinConfig,
+    load_config,
+)
 from fishtail_twin.core.chain import Chain
 from fishtail_twin.core.hydro.loads import HydroLoads
 from fishtail_twin.core.twin import CouplingMemory, structure_step
 from fishtail_twin.errors import ConfigError
 from fishtail_twin.ros import convert, topics
+from fishtail_twin.ros.free_swim import DYNAMICS_MODES, FreeDynamics
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.registry import TIME_MODES
 from fishtail_twin.ros.spin import run_node
@@ -72,12 +85,26 @@ class DynamicsNode(Node):
             raise ConfigError(
                 f"expected one of {list(TIME_MODES)}, got {self.mode!r}", key="time_mode"
             )
+        swim_cfg = ConfigParameters(self, SwimConfig).config
+        dynamics_mode = self.declare_parameter(
+            "mode",
+            "clamped",
+            ParameterDescriptor(description="clamped | free (free swimming)", read_only=True),
+        ).value
+        if dynamics_mode not in DYNAMICS_MODES:
+            raise ConfigError(
+                f"expected one of {list(DYNAMICS_MODES)}, got {dynamics_mode!r}", key="mode"
+            )
         self.chain = Chain(robot, chain_cfg)
         self.dt_ns = int(round(chain_cfg.dt_s * 1e9))
         if self.dt_ns < 1:
             raise ConfigError("expected a step of at least 1 ns", key="dt_s")
         self.dt = self.dt_ns * 1e-9
         self.state = self.chain.initial_state(0.0)
+        self.free: FreeDynamics | None = None  # mode free: the free fish (state in 3 + N)
+        if dynamics_mode == "free":
+            self.free = FreeDynamics(self, robot, chain_cfg, swim_cfg, self.topics, self.dt_ns)
+            self.chain, self.state = self.free.fish.chain, self.free.tail_state
         self.k = 0
         self.pressure_pa = 0.0
         self._rest: CouplingMemory | None = None  # what structure_step carries to the next step
@@ -159,6 +186,12 @@ class DynamicsNode(Node):
             return
         p1 = self._pressure.pop(ns1)
         m_a, acc = self._added.pop(self.state.t)
+        if self.free is not None:  # free fish: the loads are in its 3 + N coordinates
+            assert acc is not None  # the free hydro always sends alpha
+            with self.step_timer:
+                self.state = self.free.step(self.k, p1, self._torques.pop(ns0), m_a, acc)
+            self._stepped(p1)
+            return
         # Only joint_torques and added_mass enter structure_step; the rest is not sent.
         n = self.chain.n
         loads = HydroLoads(
@@ -177,6 +210,9 @@ class DynamicsNode(Node):
             self.state, self._rest = structure_step(
                 self.chain, self.state, p1, loads, self._rest, dt=self.dt
             )
+        self._stepped(p1)
+
+    def _stepped(self, p1: float) -> None:
         self.k += 1
         self.pressure_pa = p1
         if self.mode == "realtime":
@@ -211,13 +247,19 @@ class DynamicsNode(Node):
         ns = self.k * self.dt_ns
         s = self.state
         # What the next solve waits for goes out first: the hydro inputs, then the clock.
-        self._pub_qdd.publish(convert.stamped_array_msg(s.t, s.qdd, ["joint"]))
+        if self.free is None:
+            self._pub_qdd.publish(convert.stamped_array_msg(s.t, s.qdd, ["joint"]))
+        else:
+            self._pub_qdd.publish(self.free.accelerations_msg())
+            self.free.publish_body_state()
         self._pub_js.publish(
             convert.joint_state_msg(ns, s.q, s.qd, self.chain.pressure_torque(self.pressure_pa))
         )
         self._published_ns = ns
         self._request_next()
         self._pub_poses.publish(convert.link_poses_msg(ns, self.chain.kinematics(s)))
+        if self.free is not None:
+            self.free.publish_odometry(ns)
 
     def _request_next(self) -> None:
         """Publish /clock = t_{k+1} once, if the run limit allows it."""

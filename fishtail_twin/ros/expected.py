@@ -10,6 +10,8 @@ run of N steps, t_k = k dt for k = 0..N, with t_N the run limit:
   ``pressure`` answering it;
 * ``hydro/markers`` at t_0 and then whenever ``markers_rate_hz`` (sim time) is due;
 * ``run_until``: the launcher's one command.
+* free swimming (the dynamics node's ``mode: free``): per state also ``dynamics/body_state``
+  and ``odom``.
 
 So the last step N publishes its state, the pump's p(t_N) (answer to the clock t_N sent
 at step N-1) and the hydro loads at t_N, markers if due, and no clock. The launcher stops
@@ -40,8 +42,9 @@ def marker_count(cfg: TwinConfig, steps: int) -> int:
     return n
 
 
-def expected_counts(cfg: TwinConfig, steps: int) -> dict[str, int]:
-    """Topic name -> messages of a run of ``steps`` steps (see the module docstring)."""
+def expected_counts(cfg: TwinConfig, steps: int, free: bool = False) -> dict[str, int]:
+    """Topic name -> messages of a run of ``steps`` steps (see the module docstring);
+    ``free``: the dynamics node in ``mode: free``."""
     t = cfg.topics
     states = steps + 1
     counts = {
@@ -58,11 +61,13 @@ def expected_counts(cfg: TwinConfig, steps: int) -> dict[str, int]:
     }
     for i in range(cfg.robot.n_links):
         counts[f"{t.hydro_link_wrench.name}/link_{i + 1}"] = states
+    if free:
+        counts[t.body_state.name] = counts[t.odom.name] = states
     return counts
 
 
 def recording_summary(
-    path: str | os.PathLike, cfg: TwinConfig, steps: int | None = None
+    path: str | os.PathLike, cfg: TwinConfig, steps: int | None = None, free: bool = False
 ) -> RecordingSummary:
     """What a launched run's recording holds: ``{"path", "messages", "topics",
     "expected_messages", "damage"}``; ``expected_messages`` is :func:`expected_counts`'s
@@ -70,7 +75,7 @@ def recording_summary(
     from fishtail_twin.errors import InputError
     from fishtail_twin.ros.bag.reader import BagReader
 
-    expected = None if steps is None else sum(expected_counts(cfg, steps).values())
+    expected = None if steps is None else sum(expected_counts(cfg, steps, free).values())
     out = RecordingSummary(
         path=str(path), messages=0, topics=0, expected_messages=expected, damage=[]
     )

@@ -22,6 +22,10 @@ publishes, all stamped with that state's sim time:
   (force.x = thrust N, force.y = side force N, torque.z = yaw moment about the body origin
   N*m). Once it is out, every message of that step is (the launcher relies on it).
 
+A free fish (the dynamics node's ``mode: free``; its ``joint_accelerations`` have 3 + N
+components) is solved with the body's motion: :mod:`fishtail_twin.ros.free_swim` pairs
+``dynamics/body_state`` with the joint messages and answers in the 3 + N coordinates.
+
 The model is chosen by ``model`` in ``hydro.yaml``: ``panel`` (the panel method) or
 ``standin`` (the strip-theory stand-in, :mod:`fishtail_twin.core.hydro.standin`).
 """
@@ -39,10 +43,11 @@ from std_msgs.msg import Float64MultiArray
 
 from fishtail_twin.config import HydroConfig, RobotConfig, TopicsConfig, TwinConfig, load_config
 from fishtail_twin.core.chain import Chain, ChainState
-from fishtail_twin.core.hydro.loads import HydroModel
+from fishtail_twin.core.hydro.loads import HydroLoads, HydroModel
 from fishtail_twin.core.kinematics import LinkKinematics
 from fishtail_twin.core.scenario import make_water
 from fishtail_twin.ros import convert, topics
+from fishtail_twin.ros.free_swim import FreeWater
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.spin import run_node
 from fishtail_twin.ros.timing import StepTimer
@@ -97,8 +102,10 @@ class HydroNode(Node):
             for i in range(robot.n_links)
         ]
         self._pub_markers = topics.publisher(self, t.hydro_markers)
+        self._answer = (self._pub_added, self._pub_torques)
         topics.subscription(self, t.joint_states, self._on_joint_states)
         topics.subscription(self, t.joint_accelerations, self._on_qdd)
+        self.free = FreeWater(self, cfg, self._try_solve)  # used if the fish is free
 
     def _on_joint_states(self, msg: JointState) -> None:
         ns, q, qd, _ = convert.joint_state_arrays(msg)
@@ -116,19 +123,33 @@ class HydroNode(Node):
     def _try_solve(self, ns: int) -> None:
         if ns not in self._q or ns not in self._qdd:
             return
+        free = self.free.is_free(self._qdd[ns][1])
+        if free and not self.free.ready(ns):
+            return
         (q, qd), (t, qdd) = self._q.pop(ns), self._qdd.pop(ns)
         self._done_ns = ns
         for pending in (self._q, self._qdd):  # drop older unpaired replays
             for old in [k for k in pending if k <= ns]:
                 del pending[old]
-        state = ChainState(t, q, qd, qdd, qdd.copy(), np.zeros_like(q))
-        kin = self.chain.kinematics(state)
-        with self.step_timer:
-            loads = self.water.step(kin)
-        self.steps += 1
-        a = loads.added_mass_acceleration if loads.added_mass_acceleration is not None else qdd
-        self._pub_added.publish(convert.added_mass_msg(t, loads.added_mass, a))
-        self._pub_torques.publish(convert.joint_state_msg(ns, effort=loads.joint_torques))
+        if free:
+            with self.step_timer:
+                kin, swim_loads = self.free.solve(ns, t, q, qd, qdd)
+            self.water = self.free.water
+            loads: HydroLoads = swim_loads
+            self.steps += 1
+            for msg, pub in zip(
+                self.free.answer_msgs(ns, t, swim_loads), self._answer, strict=True
+            ):
+                pub.publish(msg)
+        else:
+            state = ChainState(t, q, qd, qdd, qdd.copy(), np.zeros_like(q))
+            kin = self.chain.kinematics(state)
+            with self.step_timer:
+                loads = self.water.step(kin)
+            self.steps += 1
+            a = loads.added_mass_acceleration if loads.added_mass_acceleration is not None else qdd
+            self._pub_added.publish(convert.added_mass_msg(t, loads.added_mass, a))
+            self._pub_torques.publish(convert.joint_state_msg(ns, effort=loads.joint_torques))
         for i, pub in enumerate(self._pub_links):
             pub.publish(convert.wrench_msg(ns, loads.link_forces[i], loads.link_moments[i]))
         if ns - self._marker_ns >= self._marker_period_ns:

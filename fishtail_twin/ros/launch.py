@@ -70,6 +70,7 @@ class TwinLaunch:
             port 0: any free port).
         domain_id: ROS_DOMAIN_ID for every process (default: the environment's).
         node_args: extra ROS arguments per node name, e.g. ``{"pump": ["-p", "x:=1.0"]}``.
+        free: free swimming (the dynamics node's ``mode: free``, odometry on ``odom``).
         collect: topic names whose raw payloads are kept in ``result.messages``.
         log_dir: where the node logs go (default: a new directory under ROS_LOG_DIR or
             ~/.ros/log; the newest 5 such are kept, see :mod:`.launch_logs`).
@@ -94,6 +95,7 @@ class TwinLaunch:
         foxglove_port: int | None = None,
         domain_id: int | None = None,
         node_args: dict[str, Sequence[str]] | None = None,
+        free: bool = False,
         collect: Sequence[str] = (),
         log_dir: str | os.PathLike | None = None,
         startup_timeout_s: float = 30.0,
@@ -118,6 +120,9 @@ class TwinLaunch:
         ]
         self.domain_id = domain_id
         self.node_args = {k: list(v) for k, v in (node_args or {}).items()}
+        self.free = free  # free swimming: the dynamics node's mode: free
+        if free:
+            self.node_args.setdefault("dynamics", []).extend(["-p", "mode:=free"])
         self.collect = list(collect)
         # Under ROS_LOG_DIR (else ~/.ros/log), the newest 5 launches kept (launch_logs.py).
         self._logs = LaunchLogs(log_dir)
@@ -481,7 +486,7 @@ class TwinLaunch:
 
             complete = self.result.ok and not self.result.interrupted
             steps = self.result.steps if complete else None
-            self.result.recording = recording_summary(record, self.cfg, steps)
+            self.result.recording = recording_summary(record, self.cfg, steps, self.free)
         for name, st in self.result.nodes.items():
             if st.log and st.physics_calls is None:
                 read_back(self.result, name, "".join(log_tail(st.log, 50)))

@@ -18,7 +18,10 @@ TIME_MODES = ("lockstep", "realtime")
 #: node -> (module with main(args, cfg), params files it reads, in order)
 NODES: dict[str, tuple[str, tuple[str, ...]]] = {
     "pump": ("fishtail_twin.ros.pump_node", ("topics.yaml", "pump.yaml")),
-    "dynamics": ("fishtail_twin.ros.dynamics_node", ("topics.yaml", "robot.yaml", "chain.yaml")),
+    "dynamics": (
+        "fishtail_twin.ros.dynamics_node",
+        ("topics.yaml", "robot.yaml", "chain.yaml", "swim.yaml"),
+    ),
     "hydro": ("fishtail_twin.ros.hydro_node", ("topics.yaml", "robot.yaml", "hydro.yaml")),
     "recorder": ("fishtail_twin.ros.recorder", ("topics.yaml", "recorder.yaml")),
     "foxglove": (
@@ -31,7 +34,7 @@ NODES: dict[str, tuple[str, tuple[str, ...]]] = {
 #: "*": every node.
 NODE_EXTRA_PARAMETERS: dict[str, dict[str, type]] = {
     "*": {"use_sim_time": bool},
-    "dynamics": {"time_mode": str, "run_until_s": float},
+    "dynamics": {"time_mode": str, "run_until_s": float, "mode": str},
     "recorder": {"output": str, "topics": tuple[str, ...], "all": bool, "config_dir": str},
     "foxglove": {"topics": tuple[str, ...]},
 }

@@ -262,6 +262,8 @@ NODE_CASES = [
     ("pump", ["--params-file", "{bad_yaml}"], "YAML syntax error"),
     ("pump", ["--params-file", "{int_float}"], "the integer 200000"),
     ("dynamics", ["-p", "time_mode:=fast"], "key 'time_mode'"),
+    ("dynamics", ["-p", "mode:=floating"], "key 'mode'"),
+    ("dynamics", ["-p", "cross_flow_drag_coefficient:=-1.0"], "key 'cross_flow_drag_coefficient'"),
     ("dynamics", ["-p", "dt_s:=-0.01"], "key 'dt_s'"),
     ("hydro", ["-p", "shed_fraction:=0.0"], "key 'shed_fraction'"),
     ("hydro", ["-p", "threads:=0"], "key 'threads'"),
