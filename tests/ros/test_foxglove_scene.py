@@ -90,3 +90,15 @@ def test_link_poses_become_link_frames():
     # rotation about +z by the link's absolute angle (the sum of the joint angles)
     ang = np.array([2 * np.arctan2(t.rotation.z, t.rotation.w) for t in out.transforms])
     np.testing.assert_allclose(ang, np.cumsum(q), rtol=1e-12)
+
+
+def test_odometry_becomes_the_world_to_fish_body_transform():
+    """Free swimming: a 3D panel in ``world`` follows the fish through this transform."""
+    from fishtail_twin.ros import odometry
+
+    msg = odometry.odometry_msg(20_000_000, [0.5, 0.25, -0.3], [0.1, 0.0, 0.0])
+    out = decode(scene.odometry_transforms(msg), FrameTransforms)
+    (tf,) = out.transforms
+    assert (tf.parent_frame_id, tf.child_frame_id) == ("world", "fish_body")
+    assert (tf.translation.x, tf.translation.y, tf.translation.z) == (0.5, 0.25, 0.0)
+    assert 2 * np.arctan2(tf.rotation.z, tf.rotation.w) == pytest.approx(-0.3)

@@ -137,6 +137,7 @@ class FoxgloveBridge:
         *,
         markers_topic: str | None = None,
         poses_topic: str | None = None,
+        odom_topic: str | None = None,
         host: str = "127.0.0.1",
         port: int = 8765,
         message_backlog_size: int = 1024,
@@ -148,6 +149,7 @@ class FoxgloveBridge:
         self.types = dict(topics)
         self.markers_topic = markers_topic if markers_topic in self.types else None
         self.poses_topic = poses_topic if poses_topic in self.types else None
+        self.odom_topic = odom_topic if odom_topic in self.types else None
         self.on_demand = on_demand
         self.time_period_s = time_period_s
         self._stamped = {t: msgdefs.has_leading_stamp(ty) for t, ty in self.types.items()}
@@ -173,7 +175,7 @@ class FoxgloveBridge:
         )
         self.transforms_channel = (
             FrameTransformsChannel(TRANSFORMS_TOPIC, context=self.context)
-            if self.poses_topic
+            if self.poses_topic or self.odom_topic
             else None
         )
         self._scene = _SceneWorker(self)
@@ -264,6 +266,8 @@ class FoxgloveBridge:
             self._scene.put("scene", data, log_time)
         elif topic == self.poses_topic and self.transforms_channel.has_sinks():
             self._scene.put("transforms", data, log_time)
+        elif topic == self.odom_topic and self.transforms_channel.has_sinks():
+            self._scene.put("odom", data, log_time)  # world -> fish_body (free swimming)
         now = time.monotonic()
         if now - self._last_time_sent >= self.time_period_s:
             self._last_time_sent = now
@@ -355,6 +359,10 @@ class _SceneWorker:
             if skipped:
                 _log.warning("scene: skipped marker types %s (unsupported)", sorted(set(skipped)))
             return update
+        if kind == "odom":
+            from nav_msgs.msg import Odometry
+
+            return scene.odometry_transforms(deserialize_message(data, Odometry))
         from geometry_msgs.msg import PoseArray
 
         return scene.frame_transforms(deserialize_message(data, PoseArray))

@@ -108,6 +108,7 @@ class FoxgloveNode(Node):
             {name: spec.type for name, spec in self.specs.items()},
             markers_topic=t.hydro_markers.name,
             poses_topic=t.link_poses.name,
+            odom_topic=t.odom.name,
             host=c.host,
             port=c.port,
             message_backlog_size=c.message_backlog_size,

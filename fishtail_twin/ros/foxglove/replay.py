@@ -39,6 +39,7 @@ def bag_bridge(
         topics,
         markers_topic=cfg.topics.hydro_markers.name,
         poses_topic=cfg.topics.link_poses.name,
+        odom_topic=cfg.topics.odom.name,
         host=host or fox.host,
         port=fox.port if port is None else port,
         message_backlog_size=fox.message_backlog_size,

@@ -13,6 +13,9 @@ water model, so a replayed bag shows the same scene as the live twin:
 * ``link_poses`` (``geometry_msgs/PoseArray``, frame ``fish_body``) ->
   ``foxglove.FrameTransforms`` ``fish_body`` -> ``link_1`` .. ``link_N``: each link frame
   sits at its joint, rotated about +z by the link's absolute angle.
+* ``odom`` (``nav_msgs/Odometry``, free swimming) -> ``foxglove.FrameTransforms``
+  ``world`` -> ``fish_body``: the fish's pose, so that a 3D panel whose display frame is
+  ``world`` follows the swimming fish (everything else is drawn in ``fish_body``).
 
 Nothing here touches a ROS graph: the functions take deserialized messages and return
 ``foxglove.messages`` objects, so tests call them directly.
@@ -41,7 +44,7 @@ from foxglove.messages import (
     Vector3,
 )
 
-__all__ = ["entity_id", "link_frame", "scene_update", "frame_transforms"]
+__all__ = ["entity_id", "link_frame", "scene_update", "frame_transforms", "odometry_transforms"]
 
 # visualization_msgs/msg/Marker constants (type and action)
 _LINE_STRIP, _LINE_LIST, _TRIANGLE_LIST = 4, 5, 11
@@ -149,3 +152,20 @@ def frame_transforms(poses: Any) -> FrameTransforms:
             )
         )
     return FrameTransforms(transforms=out)
+
+
+def odometry_transforms(odom: Any) -> FrameTransforms:
+    """``foxglove.FrameTransforms`` ``header.frame_id`` -> ``child_frame_id`` (world ->
+    fish_body) from a ``nav_msgs/Odometry``."""
+    p, q = odom.pose.pose.position, odom.pose.pose.orientation
+    return FrameTransforms(
+        transforms=[
+            FrameTransform(
+                timestamp=_stamp(odom.header.stamp),
+                parent_frame_id=odom.header.frame_id,
+                child_frame_id=odom.child_frame_id,
+                translation=Vector3(x=p.x, y=p.y, z=p.z),
+                rotation=Quaternion(x=q.x, y=q.y, z=q.z, w=q.w),
+            )
+        ]
+    )
