@@ -33,10 +33,7 @@ import json
 import math
 import sys
 
-import rclpy
 from geometry_msgs.msg import WrenchStamped
-from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
@@ -44,6 +41,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
 from fishtail_twin.config import load_config
+from fishtail_twin.ros.twin_watch import TwinWatch, add_watch_arguments, spin_controller
 
 
 class ThrustController(Node):
@@ -69,48 +67,21 @@ class ThrustController(Node):
         self.q1: list[float] = []
         self.pending = None
         self.finished = False
-        self.failure = ""  # why the controller gave up: the twin is gone
-        self.namespace = topics.namespace
-        self.clock_topic = topics.clock.name
-        self.stall_timeout = args.stall_timeout
-        self.wait = args.wait
         qos = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
         # Topic names from the twin's topics.yaml (/fishtail/hydro/wrench, /fishtail/joint_states).
         self.create_subscription(WrenchStamped, topics.hydro_wrench.name, self.on_wrench, qos)
         self.create_subscription(JointState, topics.joint_states.name, self.on_joints, qos)
         # Poll (wall clock) until the pump's parameter services answer.
-        steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.steady = steady
-        self.create_timer(0.05, self.fetch_pump_parameters, clock=steady)
         # Watch (wall clock) that the twin is still there and its sim time still moves.
-        self.started = steady.now()
-        self.pump_seen = False
-        self.last_sim = 0
-        self.last_advance = steady.now()
-        self.create_timer(0.25, self.watch_twin, clock=steady)
-
-    def watch_twin(self) -> None:
-        now = self.steady.now()
-        # The twin is there while its pump node is in the graph and /clock has a publisher.
-        present = ("pump", self.namespace) in self.get_node_names_and_namespaces() and (
-            self.count_publishers(self.clock_topic) > 0
+        self.watch = TwinWatch(
+            self, topics.namespace, topics.clock.name, args.wait, args.stall_timeout
         )
-        sim = self.get_clock().now().nanoseconds  # use_sim_time: the last /clock
-        if sim != self.last_sim:
-            self.last_sim, self.last_advance = sim, now
-        waited = (now - self.started).nanoseconds * 1e-9
-        stalled = (now - self.last_advance).nanoseconds * 1e-9
-        if present:
-            self.pump_seen = True
-        elif self.pump_seen:
-            self.failure = "the twin left the ROS graph (its pump node or /clock is gone)"
-        elif waited > self.wait:
-            self.failure = f"no twin found in {self.wait:g} s (no node {self.namespace}/pump)"
-        if not self.failure and self.last_sim and stalled > self.stall_timeout:
-            self.failure = (
-                f"the twin stopped: /clock has not advanced for {stalled:.1f} s "
-                f"(last sim time {self.last_sim * 1e-9:.3f} s)"
-            )
+        self.create_timer(0.05, self.fetch_pump_parameters, clock=self.watch.steady)
+
+    @property
+    def failure(self) -> str:
+        """Why the controller gave up (the twin is gone), or ''."""
+        return self.watch.failure
 
     def fetch_pump_parameters(self) -> None:
         if self.period is not None or self.pending is not None:
@@ -123,7 +94,7 @@ class ThrustController(Node):
 
     def got_pump_parameters(self, future) -> None:
         self.pending = None
-        self.pump_seen = True  # its parameter service answered: the twin is there
+        self.watch.seen = True  # its parameter service answered: the twin is there
         values = [v.double_value for v in future.result().values]
         self.period, self.amplitude, self.rated = 1.0 / values[0], values[1], values[2]
         self.get_logger().info(
@@ -185,33 +156,9 @@ def main(argv=None) -> int:
     parser.add_argument("--update-cycles", type=int, default=3, help="cycles per update")
     parser.add_argument("--skip-cycles", type=int, default=2, help="start-up cycles ignored")
     parser.add_argument("--cycles", type=int, default=None, help="exit after this many")
-    parser.add_argument("--config", default=None, help="params-file directory")
-    parser.add_argument(
-        "--stall-timeout",
-        type=float,
-        default=10.0,
-        help="exit (code 1) when /clock has not advanced for this many wall seconds",
-    )
-    parser.add_argument(
-        "--wait", type=float, default=60.0, help="exit (code 1) if no twin shows up in this time"
-    )
+    add_watch_arguments(parser)
     args, ros_args = parser.parse_known_args(argv)
-    rclpy.init(args=ros_args)
-    node = ThrustController(args)
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        while rclpy.ok() and not node.finished and not node.failure:
-            executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    if node.failure:
-        print(f"thrust_controller: {node.failure}; exiting", file=sys.stderr)
-        return 1
-    return 0
+    return spin_controller(lambda: ThrustController(args), ros_args, "thrust_controller")
 
 
 if __name__ == "__main__":
