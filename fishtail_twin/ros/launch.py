@@ -253,7 +253,9 @@ class TwinLaunch:
     def _make_launcher_node(self) -> None:
         from fishtail_twin.ros.launch_graph import LauncherNode
 
-        self._node = LauncherNode(self.cfg, self.collect, self.result.messages, context=self._ctx)
+        self._node = LauncherNode(
+            self.cfg, self.collect, self.result.messages, self.free, context=self._ctx
+        )
         self._executor.add_node(self._node)
 
     def _wait_for_graph(self, deadline: float) -> None:

@@ -28,6 +28,8 @@ class LauncherNode(Node):
         cfg: the twin's config.
         collect: topic names whose raw payloads are kept.
         messages: where they go (topic name -> payloads in arrival order).
+        free: the dynamics node is in ``mode: free`` (the recorder must also have ``odom``
+            and ``dynamics/body_state`` before sim time starts).
         **kwargs: passed to :class:`rclpy.node.Node` (``context``).
 
     Attributes:
@@ -37,7 +39,12 @@ class LauncherNode(Node):
     """
 
     def __init__(
-        self, cfg: TwinConfig, collect: list[str], messages: dict[str, list[bytes]], **kwargs: Any
+        self,
+        cfg: TwinConfig,
+        collect: list[str],
+        messages: dict[str, list[bytes]],
+        free: bool = False,
+        **kwargs: Any,
     ):
         t = cfg.topics
         # Internal node: no parameter services (a smaller wait set each spin).
@@ -45,6 +52,7 @@ class LauncherNode(Node):
             "launcher", namespace=t.namespace, start_parameter_services=False, **kwargs
         )
         self.cfg = cfg
+        self.free = free  # free swimming: odom and body_state are published too
         self.thrust: list[tuple[int, float]] = []
         self.last_ns = -1
         self.collected = 0
@@ -111,7 +119,9 @@ class LauncherNode(Node):
         and a short run could end before the recorder's next graph scan.
         """
         t = self.cfg.topics
-        skip = (t.pressure_command.name, t.hydro_link_wrench.name)
+        skip: tuple[str, ...] = (t.pressure_command.name, t.hydro_link_wrench.name)
+        if not self.free:  # only the free fish publishes these
+            skip += (t.odom.name, t.body_state.name)
         names = [s.name for s in t.specs() if s.name not in skip]
         names += [f"{t.hydro_link_wrench.name}/link_{i + 1}" for i in range(self.cfg.robot.n_links)]
         return [

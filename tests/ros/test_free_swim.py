@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message
 
-from fishtail_twin.config import load_config
+from fishtail_twin.config import config_variant, load_config
 from fishtail_twin.core.swim.twin import SwimTwin
 from fishtail_twin.core.swim.water import make_swim_water
 from fishtail_twin.ros import convert, odometry
@@ -99,3 +99,16 @@ def test_free_lockstep_messages_are_in_the_free_coordinates(free_run):
     counts = expected_counts(CFG, STEPS, free=True)
     for name in (T.body_state.name, T.odom.name, T.joint_states.name):
         assert len(free_run.messages[name]) == counts[name], name
+
+
+def test_a_free_recording_holds_every_message_of_the_run(tmp_path):
+    """The recorder records odom and body_state like every topic (stand-in water: the
+    counts do not depend on the water model)."""
+    config = config_variant(tmp_path / "config", hydro={"model": "standin"})
+    r = launch_twin(config, 0.3, record=tmp_path / "bag", free=True)
+    assert r.ok, r.message
+    steps = round(0.3 / CFG.chain.dt_s)
+    rec = r.recording
+    assert rec is not None and not rec["damage"], rec
+    assert rec["messages"] == rec["expected_messages"]
+    assert rec["expected_messages"] == sum(expected_counts(CFG, steps, free=True).values())
