@@ -40,29 +40,30 @@ import math
 import sys
 
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
-from rclpy.parameter import Parameter
-from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from fishtail_twin.config import load_config
-from fishtail_twin.ros.twin_watch import TwinWatch, add_watch_arguments, spin_controller
+from fishtail_twin.ros.twin_watch import PumpController, add_watch_arguments, spin_controller
 
 
-class HeadingController(Node):
+class HeadingController(PumpController):
     """Cycle-averaged heading -> pump bias (see the module docstring)."""
 
     def __init__(self, args: argparse.Namespace):
+        topics = load_config(args.config).topics
+        names = ["frequency_hz", "amplitude_pa", "bias_pa", "rated_pressure_pa"]
         super().__init__(
             "heading_controller",
-            parameter_overrides=[Parameter("use_sim_time", value=True)],
+            topics.namespace,
+            topics.clock.name,
+            names,
+            args.wait,
+            args.stall_timeout,
         )
-        topics = load_config(args.config).topics
         self.target = args.target
         self.gain = args.gain
         self.skip_cycles = args.skip_cycles
         self.max_cycles = args.cycles
-        self.pump = AsyncParameterClient(self, f"{topics.namespace}/pump")
         self.period = None  # s, from the pump's frequency_hz
         self.bias = 0.0  # Pa, the pump's current bias_pa
         self.max_bias = 0.0  # Pa, rated_pressure_pa - amplitude_pa
@@ -70,37 +71,18 @@ class HeadingController(Node):
         self.headings: list[float] = []
         self.rates: list[float] = []
         self.psi = None  # unwrapped heading, rad (the quaternion keeps psi in (-pi, pi])
-        self.pending = None
-        self.finished = False
         qos = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
         # The topic name from the twin's topics.yaml (/fishtail/odom).
         self.create_subscription(Odometry, topics.odom.name, self.on_odometry, qos)
-        # Watch (wall clock) that the twin is still there and its sim time still moves.
-        self.watch = TwinWatch(
-            self, topics.namespace, topics.clock.name, args.wait, args.stall_timeout
+
+    def on_pump_parameters(self, values: dict[str, float]) -> None:
+        freq, amplitude, self.bias = (
+            values["frequency_hz"],
+            values["amplitude_pa"],
+            values["bias_pa"],
         )
-        # Poll (wall clock) until the pump's parameter services answer.
-        self.create_timer(0.05, self.fetch_pump_parameters, clock=self.watch.steady)
-
-    @property
-    def failure(self) -> str:
-        """Why the controller gave up (the twin is gone), or ''."""
-        return self.watch.failure
-
-    def fetch_pump_parameters(self) -> None:
-        if self.period is not None or self.pending is not None:
-            return
-        if not self.pump.services_are_ready():
-            return
-        names = ["frequency_hz", "amplitude_pa", "bias_pa", "rated_pressure_pa"]
-        self.pending = self.pump.get_parameters(names)
-        self.pending.add_done_callback(self.got_pump_parameters)
-
-    def got_pump_parameters(self, future) -> None:
-        self.pending = None
-        self.watch.seen = True  # its parameter service answered: the twin is there
-        freq, amplitude, self.bias, rated = (v.double_value for v in future.result().values)
-        self.period, self.max_bias = 1.0 / freq, max(rated - amplitude, 0.0)
+        self.period = 1.0 / freq
+        self.max_bias = max(values["rated_pressure_pa"] - amplitude, 0.0)
         self.get_logger().info(
             f"pump: {freq:g} Hz, amplitude {amplitude:g} Pa, bias {self.bias:g} Pa "
             f"(at most {self.max_bias:g}); target heading {self.target} rad"
@@ -147,13 +129,7 @@ class HeadingController(Node):
         # b > 0 turns the fish clockwise (psi falls): to raise psi, lower the bias.
         new = min(max(-self.gain * error, -self.max_bias), self.max_bias)
         self.bias = new
-        future = self.pump.set_parameters([Parameter("bias_pa", value=float(new))])
-        future.add_done_callback(self.check_set)
-
-    def check_set(self, future) -> None:
-        for r in future.result().results:
-            if not r.successful:
-                self.get_logger().error(f"pump refused bias_pa: {r.reason}")
+        self.set_pump_parameter("bias_pa", new)
 
 
 def main(argv=None) -> int:

@@ -34,71 +34,49 @@ import math
 import sys
 
 from geometry_msgs.msg import WrenchStamped
-from rclpy.node import Node
-from rclpy.parameter import Parameter
-from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
 from fishtail_twin.config import load_config
-from fishtail_twin.ros.twin_watch import TwinWatch, add_watch_arguments, spin_controller
+from fishtail_twin.ros.twin_watch import PumpController, add_watch_arguments, spin_controller
 
 
-class ThrustController(Node):
+class ThrustController(PumpController):
     """Cycle-averaged thrust -> pump amplitude (see the module docstring)."""
 
     def __init__(self, args: argparse.Namespace):
+        topics = load_config(args.config).topics
+        names = ["frequency_hz", "amplitude_pa", "rated_pressure_pa"]
         super().__init__(
             "thrust_controller",
-            parameter_overrides=[Parameter("use_sim_time", value=True)],
+            topics.namespace,
+            topics.clock.name,
+            names,
+            args.wait,
+            args.stall_timeout,
         )
-        topics = load_config(args.config).topics
         self.target = args.target
         self.gain = args.gain
         self.update_cycles = args.update_cycles
         self.skip_cycles = args.skip_cycles
         self.max_cycles = args.cycles
-        self.pump = AsyncParameterClient(self, f"{topics.namespace}/pump")
         self.period = None  # s, from the pump's frequency_hz
         self.amplitude = None  # Pa, the pump's current amplitude_pa
         self.rated = None
         self.cycle = -1
         self.samples: list[float] = []
         self.q1: list[float] = []
-        self.pending = None
-        self.finished = False
         qos = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
         # Topic names from the twin's topics.yaml (/fishtail/hydro/wrench, /fishtail/joint_states).
         self.create_subscription(WrenchStamped, topics.hydro_wrench.name, self.on_wrench, qos)
         self.create_subscription(JointState, topics.joint_states.name, self.on_joints, qos)
-        # Poll (wall clock) until the pump's parameter services answer.
-        # Watch (wall clock) that the twin is still there and its sim time still moves.
-        self.watch = TwinWatch(
-            self, topics.namespace, topics.clock.name, args.wait, args.stall_timeout
-        )
-        self.create_timer(0.05, self.fetch_pump_parameters, clock=self.watch.steady)
 
-    @property
-    def failure(self) -> str:
-        """Why the controller gave up (the twin is gone), or ''."""
-        return self.watch.failure
-
-    def fetch_pump_parameters(self) -> None:
-        if self.period is not None or self.pending is not None:
-            return
-        if not self.pump.services_are_ready():
-            return
-        names = ["frequency_hz", "amplitude_pa", "rated_pressure_pa"]
-        self.pending = self.pump.get_parameters(names)
-        self.pending.add_done_callback(self.got_pump_parameters)
-
-    def got_pump_parameters(self, future) -> None:
-        self.pending = None
-        self.watch.seen = True  # its parameter service answered: the twin is there
-        values = [v.double_value for v in future.result().values]
-        self.period, self.amplitude, self.rated = 1.0 / values[0], values[1], values[2]
+    def on_pump_parameters(self, values: dict[str, float]) -> None:
+        self.period = 1.0 / values["frequency_hz"]
+        self.amplitude, self.rated = values["amplitude_pa"], values["rated_pressure_pa"]
         self.get_logger().info(
-            f"pump: {values[0]:g} Hz, amplitude {self.amplitude:g} Pa; target {self.target} N"
+            f"pump: {values['frequency_hz']:g} Hz, amplitude {self.amplitude:g} Pa; "
+            f"target {self.target} N"
         )
 
     def on_joints(self, msg) -> None:
@@ -140,13 +118,7 @@ class ThrustController(Node):
         ratio = min(max(ratio, 0.25), 4.0)  # at most x2 / 2 per update
         new = min(max(self.amplitude * ratio ** (0.5 * self.gain), 0.0), self.rated)
         self.amplitude = new
-        future = self.pump.set_parameters([Parameter("amplitude_pa", value=float(new))])
-        future.add_done_callback(self.check_set)
-
-    def check_set(self, future) -> None:
-        for r in future.result().results:
-            if not r.successful:
-                self.get_logger().error(f"pump refused amplitude_pa: {r.reason}")
+        self.set_pump_parameter("amplitude_pa", new)
 
 
 def main(argv=None) -> int:

@@ -21,7 +21,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
-__all__ = ["TwinWatch", "add_watch_arguments", "spin_controller"]
+__all__ = ["TwinWatch", "PumpController", "add_watch_arguments", "spin_controller"]
 
 
 class TwinWatch:
@@ -117,3 +117,74 @@ def spin_controller(make_node: Callable[[], Any], ros_args: list[str], name: str
         print(f"{name}: {failure}; exiting", file=sys.stderr)
         return 1
     return 0
+
+
+class PumpController(Node):
+    """Base of a controller prototype that commands the pump: ``use_sim_time`` on, a
+    :class:`TwinWatch` (``failure``), the pump's parameter client, and one read of the
+    pump parameters ``names`` once its services answer (then :meth:`on_pump_parameters`).
+    A subclass sets ``finished`` to end :func:`spin_controller`.
+
+    Args:
+        name: node name.  namespace, clock_topic: the twin's (topics.yaml).
+        names: pump parameters to read (doubles).  wait_s, stall_timeout_s: as TwinWatch.
+    """
+
+    def __init__(
+        self,
+        name: str,
+        namespace: str,
+        clock_topic: str,
+        names: list[str],
+        wait_s: float,
+        stall_timeout_s: float,
+    ):
+        from rclpy.parameter import Parameter
+        from rclpy.parameter_client import AsyncParameterClient
+
+        super().__init__(name, parameter_overrides=[Parameter("use_sim_time", value=True)])
+        self.pump = AsyncParameterClient(self, f"{namespace}/pump")
+        self.pump_parameters: dict[str, float] | None = None  # once read
+        self.finished = False
+        self._names = list(names)
+        self._pending: Any = None
+        # Watch (wall clock) that the twin is still there and its sim time still moves.
+        self.watch = TwinWatch(self, namespace, clock_topic, wait_s, stall_timeout_s)
+        # Poll (wall clock) until the pump's parameter services answer.
+        self.create_timer(0.05, self._fetch_pump_parameters, clock=self.watch.steady)
+
+    @property
+    def failure(self) -> str:
+        """Why the controller gave up (the twin is gone), or ''."""
+        return self.watch.failure
+
+    def _fetch_pump_parameters(self) -> None:
+        if self.pump_parameters is not None or self._pending is not None:
+            return
+        if not self.pump.services_are_ready():
+            return
+        self._pending = self.pump.get_parameters(self._names)
+        self._pending.add_done_callback(self._got_pump_parameters)
+
+    def _got_pump_parameters(self, future: Any) -> None:
+        self._pending = None
+        self.watch.seen = True  # its parameter service answered: the twin is there
+        values = [v.double_value for v in future.result().values]
+        self.pump_parameters = dict(zip(self._names, values, strict=True))
+        self.on_pump_parameters(self.pump_parameters)
+
+    def on_pump_parameters(self, values: dict[str, float]) -> None:
+        """Called once with the pump parameters read (override)."""
+
+    def set_pump_parameter(self, name: str, value: float) -> None:
+        """Set one pump parameter (double); a refusal is logged as an error."""
+        from rclpy.parameter import Parameter
+
+        future = self.pump.set_parameters([Parameter(name, value=float(value))])
+
+        def check(done: Any) -> None:
+            for r in done.result().results:
+                if not r.successful:
+                    self.get_logger().error(f"pump refused {name}: {r.reason}")
+
+        future.add_done_callback(check)
