@@ -121,6 +121,11 @@ class TwinLaunch:
         self.domain_id = domain_id
         self.node_args = {k: list(v) for k, v in (node_args or {}).items()}
         self.free = free  # free swimming: the dynamics node's mode: free
+        if free and self.cfg.hydro.free_stream_speed_m_s != 0.0:
+            raise InputError(
+                "--free needs hydro.yaml free_stream_speed_m_s = 0 (the fish's own motion is "
+                f"the flow), got {self.cfg.hydro.free_stream_speed_m_s:g} m/s"
+            )
         if free:
             self.node_args.setdefault("dynamics", []).extend(["-p", "mode:=free"])
         self.collect = list(collect)

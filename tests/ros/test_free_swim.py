@@ -112,3 +112,12 @@ def test_a_free_recording_holds_every_message_of_the_run(tmp_path):
     assert rec is not None and not rec["damage"], rec
     assert rec["messages"] == rec["expected_messages"]
     assert rec["expected_messages"] == sum(expected_counts(CFG, steps, free=True).values())
+
+
+def test_a_free_launch_in_a_current_is_refused_up_front(tmp_path):
+    from fishtail_twin.errors import InputError
+    from fishtail_twin.ros.launch import TwinLaunch
+
+    towed = config_variant(tmp_path / "config", hydro={"free_stream_speed_m_s": 0.1})
+    with pytest.raises(InputError, match="free_stream_speed_m_s = 0"):
+        TwinLaunch(towed, free=True)
