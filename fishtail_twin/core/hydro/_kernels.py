@@ -35,8 +35,9 @@ of the source panel (K&P Eqs. 10.90-10.92) is grad phi = [sum_e nu_e L_e + Omega
 Beyond ``far_ratio`` x the panel diameter, the point source -A/(4 pi r) and point doublet
 -A n.r/(4 pi r^3) are used (K&P Eqs. 10.96-10.97 and 10.106).
 
-The velocities (Biot-Savart) of these panels and of vortex segments are in
-:mod:`._velocity_kernels`.
+The per-panel terms (solid angle, source integral and its gradient, from one set of corner
+distances and per-panel edge data) are in :mod:`._quad`; the velocities (Biot-Savart) of
+these panels and of vortex segments are in :mod:`._velocity_kernels`.
 """
 
 from __future__ import annotations
@@ -46,9 +47,12 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from fishtail_twin.core.hydro._quad import _cross, edge_data, near_panel, solid_angle
+
 __all__ = [
     "panel_data",
     "influence_matrices",
+    "influence_rows",
     "doublet_matrix",
     "doublet_potential",
     "nearest_panel",
@@ -60,8 +64,19 @@ _TINY = 1e-300
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def _cross(a0, a1, a2, b0, b1, b2):
-    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+def _split(c, i0, i1, i2, i3):
+    """Area and area-weighted centroid sum of the triangles (i0, i1, i2), (i0, i2, i3)."""
+    ex, ey, ez = c[i2, 0] - c[i0, 0], c[i2, 1] - c[i0, 1], c[i2, 2] - c[i0, 2]
+    ax, ay, az = c[i1, 0] - c[i0, 0], c[i1, 1] - c[i0, 1], c[i1, 2] - c[i0, 2]
+    bx, by, bz = c[i3, 0] - c[i0, 0], c[i3, 1] - c[i0, 1], c[i3, 2] - c[i0, 2]
+    t1x, t1y, t1z = _cross(ax, ay, az, ex, ey, ez)
+    t2x, t2y, t2z = _cross(ex, ey, ez, bx, by, bz)
+    a1 = 0.5 * math.sqrt(t1x * t1x + t1y * t1y + t1z * t1z)
+    a2 = 0.5 * math.sqrt(t2x * t2x + t2y * t2y + t2z * t2z)
+    gx = (a1 * (c[i0, 0] + c[i1, 0] + c[i2, 0]) + a2 * (c[i0, 0] + c[i2, 0] + c[i3, 0])) / 3.0
+    gy = (a1 * (c[i0, 1] + c[i1, 1] + c[i2, 1]) + a2 * (c[i0, 1] + c[i2, 1] + c[i3, 1])) / 3.0
+    gz = (a1 * (c[i0, 2] + c[i1, 2] + c[i2, 2]) + a2 * (c[i0, 2] + c[i2, 2] + c[i3, 2])) / 3.0
+    return a1 + a2, gx, gy, gz
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
@@ -71,8 +86,14 @@ def panel_data(corners: np.ndarray, out: np.ndarray) -> None:
     Args:
         corners: (Np, 4, 3) corner points, m.
         out: (Np, 8) filled with centroid (m), unit normal (from the diagonals' cross product,
-            (c2 - c0) x (c3 - c1)), area (m^2; the two triangles (0,1,2), (0,2,3)) and
-            diameter (m; longest diagonal). A zero-area panel gets normal 0 and area 0.
+            (c2 - c0) x (c3 - c1)), area (m^2) and diameter (m; longest diagonal). Area and
+            centroid are the means over the two ways of cutting the quad into triangles,
+            (0,1,2) + (0,2,3) and (1,2,3) + (1,3,0): a warped quad's two cuts differ, and
+            the mean (like the normal) does not depend on which corner is listed first, so
+            a mesh symmetric about a plane (whose mirror panels list their corners the
+            other way round) has symmetric panel data. A planar quad's cuts agree. A
+            zero-area panel gets normal 0 and area 0. A triangle's diameter is its longest
+            edge.
     """
     for j in range(corners.shape[0]):
         c = corners[j]
@@ -80,20 +101,14 @@ def panel_data(corners: np.ndarray, out: np.ndarray) -> None:
         d2x, d2y, d2z = c[3, 0] - c[1, 0], c[3, 1] - c[1, 1], c[3, 2] - c[1, 2]
         nx, ny, nz = _cross(d1x, d1y, d1z, d2x, d2y, d2z)
         nn = math.sqrt(nx * nx + ny * ny + nz * nz)
-        # triangle areas and centroids
-        ax, ay, az = c[1, 0] - c[0, 0], c[1, 1] - c[0, 1], c[1, 2] - c[0, 2]
-        t1x, t1y, t1z = _cross(ax, ay, az, d1x, d1y, d1z)
-        bx, by, bz = c[3, 0] - c[0, 0], c[3, 1] - c[0, 1], c[3, 2] - c[0, 2]
-        t2x, t2y, t2z = _cross(d1x, d1y, d1z, bx, by, bz)
-        a1 = 0.5 * math.sqrt(t1x * t1x + t1y * t1y + t1z * t1z)
-        a2 = 0.5 * math.sqrt(t2x * t2x + t2y * t2y + t2z * t2z)
-        area = a1 + a2
-        for k in range(3):
-            g1 = (c[0, k] + c[1, k] + c[2, k]) / 3.0
-            g2 = (c[0, k] + c[2, k] + c[3, k]) / 3.0
-            if area > 0.0:
-                out[j, k] = (a1 * g1 + a2 * g2) / area
-            else:
+        s1, g1x, g1y, g1z = _split(c, 0, 1, 2, 3)
+        s2, g2x, g2y, g2z = _split(c, 1, 2, 3, 0)
+        area = 0.5 * (s1 + s2)
+        if area > 0.0:
+            w = 0.5 / area
+            out[j, 0], out[j, 1], out[j, 2] = w * (g1x + g2x), w * (g1y + g2y), w * (g1z + g2z)
+        else:
+            for k in range(3):
                 out[j, k] = 0.25 * (c[0, k] + c[1, k] + c[2, k] + c[3, k])
         if nn > 0.0 and area > 0.0:
             out[j, 3], out[j, 4], out[j, 5] = nx / nn, ny / nn, nz / nn
@@ -101,68 +116,39 @@ def panel_data(corners: np.ndarray, out: np.ndarray) -> None:
             out[j, 3], out[j, 4], out[j, 5] = 0.0, 0.0, 0.0
             area = 0.0
         out[j, 6] = area
-        out[j, 7] = max(
+        diameter = max(
             math.sqrt(d1x * d1x + d1y * d1y + d1z * d1z),
             math.sqrt(d2x * d2x + d2y * d2y + d2z * d2z),
         )
+        triangle = False
+        longest = 0.0
+        for e in range(4):
+            e2 = (e + 1) % 4
+            ex, ey, ez = c[e2, 0] - c[e, 0], c[e2, 1] - c[e, 1], c[e2, 2] - c[e, 2]
+            le = math.sqrt(ex * ex + ey * ey + ez * ez)
+            triangle = triangle or le == 0.0
+            longest = max(longest, le)
+        # a triangle's diagonals are two of its edges, which two depending on the corner
+        # listed twice: its longest edge instead (the same however it is listed)
+        out[j, 7] = max(diameter, longest) if triangle else diameter
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def _tri_solid_angle(px, py, pz, c, i0, i1, i2):
-    """Signed solid angle of triangle (c[i0], c[i1], c[i2]) from P, > 0 on its +n side."""
-    r1x, r1y, r1z = c[i0, 0] - px, c[i0, 1] - py, c[i0, 2] - pz
-    r2x, r2y, r2z = c[i1, 0] - px, c[i1, 1] - py, c[i1, 2] - pz
-    r3x, r3y, r3z = c[i2, 0] - px, c[i2, 1] - py, c[i2, 2] - pz
-    l1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-    l2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-    l3 = math.sqrt(r3x * r3x + r3y * r3y + r3z * r3z)
-    cx, cy, cz = _cross(r2x, r2y, r2z, r3x, r3y, r3z)
-    num = r1x * cx + r1y * cy + r1z * cz
-    den = (
-        l1 * l2 * l3
-        + (r1x * r2x + r1y * r2y + r1z * r2z) * l3
-        + (r1x * r3x + r1y * r3y + r1z * r3z) * l2
-        + (r2x * r3x + r2y * r3y + r2z * r3z) * l1
-    )
-    if num == 0.0 and den <= 0.0:
-        return 0.0  # P on the triangle's plane and boundary/degenerate triangle
-    return -2.0 * math.atan2(num, den)
-
-
-@njit(cache=True, fastmath=True, error_model="numpy")
-def _solid_angle(px, py, pz, c):
-    return _tri_solid_angle(px, py, pz, c, 0, 1, 2) + _tri_solid_angle(px, py, pz, c, 0, 2, 3)
-
-
-@njit(cache=True, fastmath=True, error_model="numpy")
-def _source_integral(px, py, pz, c, pd, omega, core2):
-    """Return (I, gx, gy, gz): I = integral dS/r and grad_P(-I) = sum nu L + Omega n.
-
-    ``core2`` (m^2) regularizes the edge logarithm for velocities at points on an edge.
-    """
-    nx, ny, nz = pd[3], pd[4], pd[5]
-    z = nx * (px - pd[0]) + ny * (py - pd[1]) + nz * (pz - pd[2])
-    s = 0.0
-    gx, gy, gz = omega * nx, omega * ny, omega * nz
-    for e in range(4):
-        e2 = (e + 1) % 4
-        abx, aby, abz = c[e2, 0] - c[e, 0], c[e2, 1] - c[e, 1], c[e2, 2] - c[e, 2]
-        d = math.sqrt(abx * abx + aby * aby + abz * abz)
-        if d <= 1e-14 * pd[7]:
+def _influence_row(px, py, pz, own, gi, corners, pdata, edges, far_ratio, groups, src, dbl):
+    """One target's row of :func:`influence_matrices` (own: its panel, or -1)."""
+    for j in range(corners.shape[0]):
+        if gi >= 0 and groups[j] == gi:
             continue
-        vx, vy, vz = _cross(abx, aby, abz, nx, ny, nz)
-        vx, vy, vz = vx / d, vy / d, vz / d
-        h = vx * (c[e, 0] - px) + vy * (c[e, 1] - py) + vz * (c[e, 2] - pz)
-        ra = math.sqrt((px - c[e, 0]) ** 2 + (py - c[e, 1]) ** 2 + (pz - c[e, 2]) ** 2)
-        rb = math.sqrt((px - c[e2, 0]) ** 2 + (py - c[e2, 1]) ** 2 + (pz - c[e2, 2]) ** 2)
-        den = ra + rb - d
-        den = den + 1e-12 * d + core2 / d
-        lg = math.log((ra + rb + d) / den)
-        s += h * lg
-        gx += vx * lg
-        gy += vy * lg
-        gz += vz * lg
-    return s - z * omega, gx, gy, gz
+        pd = pdata[j]
+        dx, dy, dz = px - pd[0], py - pd[1], pz - pd[2]
+        r = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if r > far_ratio * pd[7]:
+            src[j] = -pd[6] / (_FOUR_PI * r)
+            dbl[j] = -pd[6] * (pd[3] * dx + pd[4] * dy + pd[5] * dz) / (_FOUR_PI * r**3)
+            continue
+        omega, integral, _, _, _ = near_panel(px, py, pz, corners[j], edges[j], pd, 0.0, own == j)
+        src[j] = -integral / _FOUR_PI
+        dbl[j] = 0.5 if own == j else -omega / _FOUR_PI
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
@@ -192,28 +178,35 @@ def influence_matrices(
         out_src: (M, Np) potential per unit source strength, m.
         out_dbl: (M, Np) potential per unit doublet strength, 1.
     """
+    edges = edge_data(corners, pdata)
     for i in prange(points.shape[0]):
-        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        own = i if self_panels else -1
         gi = groups[i] if self_panels else -1
-        for j in range(corners.shape[0]):
-            if gi >= 0 and groups[j] == gi:
-                continue
-            pd = pdata[j]
-            dx, dy, dz = px - pd[0], py - pd[1], pz - pd[2]
-            r = math.sqrt(dx * dx + dy * dy + dz * dz)
-            if r > far_ratio * pd[7]:
-                out_src[i, j] = -pd[6] / (_FOUR_PI * r)
-                out_dbl[i, j] = -pd[6] * (pd[3] * dx + pd[4] * dy + pd[5] * dz) / (_FOUR_PI * r**3)
-                continue
-            if self_panels and i == j:
-                integral, _, _, _ = _source_integral(px, py, pz, corners[j], pd, 0.0, 0.0)
-                out_src[i, j] = -integral / _FOUR_PI
-                out_dbl[i, j] = 0.5
-                continue
-            omega = _solid_angle(px, py, pz, corners[j])
-            integral, _, _, _ = _source_integral(px, py, pz, corners[j], pd, omega, 0.0)
-            out_src[i, j] = -integral / _FOUR_PI
-            out_dbl[i, j] = -omega / _FOUR_PI
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        _influence_row(
+            px, py, pz, own, gi, corners, pdata, edges, far_ratio, groups, out_src[i], out_dbl[i]
+        )
+
+
+@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
+def influence_rows(
+    corners: np.ndarray,
+    pdata: np.ndarray,
+    rows: np.ndarray,
+    far_ratio: float,
+    groups: np.ndarray,
+    out_src: np.ndarray,
+    out_dbl: np.ndarray,
+) -> None:
+    """:func:`influence_matrices` at the centroids of the panels ``rows`` (M,) int64 only
+    (self terms and rigid groups as there): out_src, out_dbl (M, Np)."""
+    edges = edge_data(corners, pdata)
+    for i in prange(rows.shape[0]):
+        r = rows[i]
+        px, py, pz, g = pdata[r, 0], pdata[r, 1], pdata[r, 2], groups[r]
+        _influence_row(
+            px, py, pz, r, g, corners, pdata, edges, far_ratio, groups, out_src[i], out_dbl[i]
+        )
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
@@ -245,7 +238,7 @@ def doublet_matrix(
             elif r > far_ratio * pd[7]:
                 out[i, j] = -pd[6] * (pd[3] * dx + pd[4] * dy + pd[5] * dz) / (_FOUR_PI * r**3)
             else:
-                out[i, j] = -_solid_angle(px, py, pz, corners[j]) / _FOUR_PI
+                out[i, j] = -solid_angle(px, py, pz, corners[j]) / _FOUR_PI
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
@@ -280,7 +273,7 @@ def doublet_potential(
             if r > far_ratio * pd[7] and r > 3.0 * core[j]:
                 acc -= mu[j] * pd[6] * (pd[3] * dx + pd[4] * dy + pd[5] * dz) / (_FOUR_PI * r**3)
             else:
-                omega = _solid_angle(px, py, pz, corners[j])
+                omega = solid_angle(px, py, pz, corners[j])
                 if core[j] > 0.0:
                     z = pd[3] * dx + pd[4] * dy + pd[5] * dz
                     omega *= abs(z) / math.sqrt(z * z + core[j] * core[j])

@@ -34,6 +34,7 @@ from fishtail_twin.config import HydroConfig, RobotConfig
 from fishtail_twin.core.hydro.fish_geometry import FishMeshKinematics, fish_mesh
 from fishtail_twin.core.hydro.loads import HydroLoads
 from fishtail_twin.core.hydro.solver import HydroResult, PanelSolver, StepInput, backward_rate
+from fishtail_twin.core.hydro.surface_loads import cross_rows
 from fishtail_twin.core.hydro.threads import set_solver_threads
 from fishtail_twin.core.hydro.wake import WakeState, wake_corners
 from fishtail_twin.core.kinematics import LinkKinematics
@@ -74,12 +75,13 @@ def loads_from_result(
     owner = np.concatenate([panel_link, panel_link[res.seg_panel]])
     joints = np.zeros((n, 3))
     joints[:, :2] = kin.joint_xy
-    link_forces = np.zeros((n, 3))
-    link_moments = np.zeros((n, 3))
-    for i in range(n):
-        sel = owner == i
-        link_forces[i] = f[sel].sum(axis=0)
-        link_moments[i] = np.cross(at[sel] - joints[i], f[sel]).sum(axis=0)
+    on = owner >= 0  # the fore body (-1) is no link's
+    o, f_on = owner[on], f[on]
+    m_on = cross_rows(at[on] - joints[o], f_on)  # about each point's own link's joint
+    link_forces = np.stack([np.bincount(o, f_on[:, k], minlength=n) for k in range(3)], 1)
+    link_moments = np.stack([np.bincount(o, m_on[:, k], minlength=n) for k in range(3)], 1)
+    if res.panel_jacobian is None or res.seg_jacobian is None:
+        raise HydroError("link loads need a step solved with the links' Jacobian")
     q = np.einsum("pkj,pk->j", res.panel_jacobian, res.force)
     q += np.einsum("pkj,pk->j", res.seg_jacobian, res.seg_force)
     power = res.power()
@@ -104,9 +106,17 @@ class FishHydro:
         hydro: panel counts, wake and core parameters, towing speed U (free stream
             (-U, 0, 0) in the body frame).
         density: mesh density, "default" (live twin) or "fine" (convergence).
+        mirror: the solver's mirror symmetry (:class:`~.solver.PanelSolver`; default: on,
+            as the fish is symmetric about z = 0 and bends in that plane).
     """
 
-    def __init__(self, robot: RobotConfig, hydro: HydroConfig, density: str = "default") -> None:
+    def __init__(
+        self,
+        robot: RobotConfig,
+        hydro: HydroConfig,
+        density: str = "default",
+        mirror: bool | None = None,
+    ) -> None:
         self.robot = robot
         self.hydro = hydro
         set_solver_threads(hydro.threads)
@@ -126,6 +136,7 @@ class FishHydro:
             rigid_groups=self.geometry.rigid_groups(),
             smoothing=hydro.wake_body_smoothing_m,
             shed_fraction=hydro.shed_fraction,
+            mirror=mirror,
         )
         self.wake: WakeState | None = None
         self._wake_before: WakeState | None = None
@@ -154,6 +165,7 @@ class FishHydro:
         # dmu/dt is a backward difference, so the added-mass reaction in the loads is
         # -M_a times the same backward difference of qd (HydroLoads convention).
         qdd_seen = backward_rate(np.asarray(kin.qd, float), float(kin.t), history)
+        assert res.added_mass is not None  # the step carries the links' Jacobian
         loads = loads_from_result(res, kin, self.geometry.panel_link, res.added_mass, qdd_seen)
         self._qd_history_before = history
         self._qd_history = [(float(kin.t), np.array(kin.qd, float))] + history[:1]
@@ -165,6 +177,7 @@ class FishHydro:
         """Added-mass matrix (N, N) in joint coordinates at the last step, kg*m^2."""
         if self.result is None:
             raise HydroError("added_mass() needs a step first")
+        assert self.result.added_mass is not None  # every step carries the Jacobian
         return self.result.added_mass
 
     def panel_vertices(self) -> np.ndarray:
