@@ -26,6 +26,7 @@ from fishtail_twin.config.sections import (
     PumpConfig,
     RecorderConfig,
     RobotConfig,
+    SwimConfig,
     TopicsConfig,
 )
 from fishtail_twin.errors import ConfigError, InputError
@@ -68,6 +69,7 @@ SECTIONS: dict[str, SectionFile] = {
     "hydro": SectionFile("hydro.yaml", "/fishtail/hydro", HydroConfig),
     "topics": SectionFile("topics.yaml", "/**", TopicsConfig),
     "recorder": SectionFile("recorder.yaml", "/fishtail/recorder", RecorderConfig),
+    "swim": SectionFile("swim.yaml", "/fishtail/dynamics", SwimConfig),
     "foxglove": SectionFile("foxglove.yaml", "/fishtail/foxglove", FoxgloveConfig, False),
 }
 
@@ -87,6 +89,7 @@ class TwinConfig:
     hydro: HydroConfig
     topics: TopicsConfig
     recorder: RecorderConfig
+    swim: SwimConfig
     directory: str = ""
 
     def __post_init__(self) -> None:

@@ -10,14 +10,19 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from fishtail_twin.config import TwinConfig
 from fishtail_twin.core.hydro.loads import HydroModel
 from fishtail_twin.core.twin import CycleStats, Twin, TwinRecord, summarize
 from fishtail_twin.errors import InputError
 
+if TYPE_CHECKING:
+    from fishtail_twin.core.swim.scenario import SwimCaseResult
+
 __all__ = [
     "WATER_MODELS",
+    "MODES",
     "MAX_STEPS",
     "Case",
     "CaseResult",
@@ -34,6 +39,10 @@ MAX_STEPS = 1_000_000
 
 #: "panel": the 3D panel method; "standin": the simple slender-body stand-in; "none": air.
 WATER_MODELS = ("panel", "standin", "none")
+
+#: "clamped": the fore body held (still water or towed); "swim": the free-swimming fish
+#: (:mod:`fishtail_twin.core.swim`).
+MODES = ("clamped", "swim")
 
 
 def make_water(cfg: TwinConfig, kind: str = "panel") -> HydroModel | None:
@@ -61,6 +70,7 @@ class Case:
     cycles: float = 6.0
     coupling: str = "added_mass"
     water: str | None = None  # None: hydro.yaml's ``model``
+    mode: str = "clamped"  # one of MODES
 
 
 class RunStats(CycleStats):
@@ -136,8 +146,14 @@ def case_steps(cfg: TwinConfig, case: Case) -> int:
 
 def run_case(
     cfg: TwinConfig, case: Case, progress: Callable[[int], None] | None = None
-) -> CaseResult:
+) -> CaseResult | SwimCaseResult:
     """Run one case and return its statistics and time series."""
+    if case.mode == "swim":
+        from fishtail_twin.core.swim.scenario import run_swim_case
+
+        return run_swim_case(cfg, case, progress)
+    if case.mode != "clamped":
+        raise InputError(f"unknown mode {case.mode!r}; expected one of {list(MODES)}")
     cfg = configure(cfg, case)
     drop = transient_cycles(cfg)
     case_steps(cfg, case)

@@ -49,12 +49,14 @@ CONFIG_CASES = [
     ("chain.yaml", "dt_s", 0.0, "key 'dt_s'"),
     ("topics.yaml", "namespace", 3, "key 'namespace': expected a string"),
     ("recorder.yaml", "compression", "brotli", "key 'compression'"),
+    ("swim.yaml", "cross_flow_drag_coefficient", -1.2, "key 'cross_flow_drag_coefficient'"),
+    ("robot.yaml", "fore_body_mass_kg", 0.0, "key 'fore_body_mass_kg': expected a value > 0"),
     ("pump.yaml", None, None, "pump.yaml: file not found"),
 ]
 
 
 @pytest.mark.parametrize("fname,key,value,words", CONFIG_CASES, ids=lambda v: str(v))
-@pytest.mark.parametrize("command", ["config", "simulate"])
+@pytest.mark.parametrize("command", ["config", "simulate", "swim"])
 def test_bad_config_values(tmp_path, capsys, command, fname, key, value, words):
     cfg = tmp_path / "cfg"
     shutil.copytree(default_config_dir(), cfg)
@@ -260,6 +262,8 @@ NODE_CASES = [
     ("pump", ["--params-file", "{bad_yaml}"], "YAML syntax error"),
     ("pump", ["--params-file", "{int_float}"], "the integer 200000"),
     ("dynamics", ["-p", "time_mode:=fast"], "key 'time_mode'"),
+    ("dynamics", ["-p", "mode:=floating"], "key 'mode'"),
+    ("dynamics", ["-p", "cross_flow_drag_coefficient:=-1.0"], "key 'cross_flow_drag_coefficient'"),
     ("dynamics", ["-p", "dt_s:=-0.01"], "key 'dt_s'"),
     ("hydro", ["-p", "shed_fraction:=0.0"], "key 'shed_fraction'"),
     ("hydro", ["-p", "threads:=0"], "key 'threads'"),
