@@ -32,6 +32,7 @@ import yaml
 from fishtail_twin.errors import ConfigError
 
 __all__ = [
+    "TailStructureConfig",
     "RobotConfig",
     "PumpConfig",
     "ChainConfig",
@@ -47,6 +48,9 @@ __all__ = [
     "from_params",
     "to_params",
     "write_params_file",
+    "FeConfig",
+    "FE_CONFIG_FILE",
+    "load_fe_config",
 ]
 
 
@@ -96,6 +100,40 @@ def _require(cond: bool, key: str, message: str) -> None:
 
 # --------------------------------------------------------------------------- sections
 @dataclass(frozen=True)
+class TailStructureConfig:
+    """Inside of the elastic tail for the finite-element stage (``robot.yaml``,
+    ``tail_structure``); see :mod:`fishtail_twin.fe.geometry` and ``docs/fe_model.md``.
+
+    The tail is split at y = 0 by the neutral layer. Each side holds
+    ``chambers_per_side`` chambers spread evenly along the tail (chamber i centred at
+    x = -(i + 1/2) L / n), joined by a channel along mid-height. Chamber walls: inner (to
+    the neutral layer, y), outer (the skin, y, following the taper), caps (top and bottom,
+    z). Wall and layer values are design choices of the default robot (no dimension
+    drawing of the paper's tail is available); the material values cite their source in
+    ``robot.yaml``.
+    """
+
+    chambers_per_side: int = _f("1", ">=1", "chambers on each side of the neutral layer")
+    chamber_length_m: float = _f("m", ">0", "chamber length along the tail (x)")
+    chamber_inner_wall_m: float = _f("m", ">0", "silicone between chamber and neutral layer")
+    chamber_outer_wall_m: float = _f("m", ">0", "skin between chamber and tail side (y)")
+    chamber_cap_m: float = _f("m", ">0", "top and bottom walls of a chamber (z)")
+    channel_width_m: float = _f("m", ">0", "feed channel width (y), from the inner wall")
+    channel_height_m: float = _f("m", ">0", "feed channel height (z), at mid-height")
+    neutral_layer_thickness_m: float = _f("m", ">0", "stiff sheet at y = 0 (membrane)")
+    neutral_layer_youngs_modulus_pa: float = _f("Pa", ">0")
+    neutral_layer_poisson_ratio: float = _f("1", ">=0")
+    silicone_poisson_ratio: float = _f("1", ">=0", "small-strain value; < 0.5")
+
+    def __post_init__(self) -> None:
+        _validate_fields(self)
+        for key in ("neutral_layer_poisson_ratio", "silicone_poisson_ratio"):
+            _require(
+                getattr(self, key) < 0.5, key, f"expected a value < 0.5, got {getattr(self, key)!r}"
+            )
+
+
+@dataclass(frozen=True)
 class RobotConfig:
     """Geometry and materials of the fish (``robot.yaml``).
 
@@ -119,6 +157,7 @@ class RobotConfig:
     silicone_youngs_modulus_pa: float = _f("Pa", ">0")
     water_density_kg_m3: float = _f("kg/m^3", ">0")
     water_kinematic_viscosity_m2_s: float = _f("m^2/s", ">0")
+    tail_structure: TailStructureConfig = _f("", None, "chambers and layers (FE stage)")
 
     def __post_init__(self) -> None:
         _validate_fields(self)
@@ -315,6 +354,53 @@ class RecorderConfig:
 
     def __post_init__(self) -> None:
         _validate_fields(self)
+
+
+# --------------------------------------------------------------------------- FE stage
+@dataclass(frozen=True)
+class FeConfig:
+    """Numerical settings of the finite-element stage (``fe.yaml``); see
+    :mod:`fishtail_twin.fe`. Not part of :class:`TwinConfig`: only ``fishtail-twin fe``
+    reads it (:func:`load_fe_config`). The geometry and materials are in ``robot.yaml``.
+    """
+
+    mesh_size_m: float = _f("m", ">0", "largest tetrahedron edge (netgen maxh)")
+    mesh_grading: float = _f("1", "0..1", "netgen grading: growth of elements off thin walls")
+    element_order: int = _f("1", ">=1", "displacement order p (pressure p - 1, Taylor-Hood)")
+    tip_force_max_n: float = _f("N", ">0", "largest tip force of the tip-force table")
+    table_levels: int = _f("1", ">=1", "non-zero load levels per table (plus the zero row)")
+    load_increments_per_level: int = _f("1", ">=1", "Newton load steps between table rows")
+    max_step_halvings: int = _f("1", ">=0", "load-step bisections before Newton gives up")
+    newton_tolerance: float = _f(
+        "1", ">0", "last Newton update / first, energy norm (the state error is ~its square)"
+    )
+    newton_max_iterations: int = _f("1", ">=1", "iterations per load step")
+    rigid_fin_stiffness_factor: float = _f("1", ">0", "E_fin / E_silicone (modes only)")
+    modes_count: int = _f("1", ">=1", "eigenpairs computed by fe modes")
+    midline_samples_per_bar: int = _f("1", ">=1", "Gauss points per bar of the midline fit")
+    threads: int = _f("1", ">=1", "NGSolve TaskManager threads")
+
+    def __post_init__(self) -> None:
+        _validate_fields(self)
+        _require(
+            self.element_order >= 2,
+            "element_order",
+            f"expected an order >= 2 (Taylor-Hood needs p - 1 >= 1), got {self.element_order}",
+        )
+
+
+#: (file name, node key, dataclass) of the FE settings.
+FE_CONFIG_FILE: tuple[str, str, type] = ("fe.yaml", "/fishtail/fe", FeConfig)
+
+
+def load_fe_config(config_dir: str | os.PathLike | None = None) -> FeConfig:
+    """Load ``fe.yaml`` from ``config_dir`` (default :func:`default_config_dir`).
+
+    Raises:
+        ConfigError: naming the file and key of the problem.
+    """
+    directory = Path(config_dir) if config_dir is not None else default_config_dir()
+    return load_section(directory / FE_CONFIG_FILE[0], FE_CONFIG_FILE[2])
 
 
 # --------------------------------------------------------------------------- whole twin

@@ -14,6 +14,26 @@
     fin_span_m: 0.07
     fin_thickness_m: 0.002
     silicone_density_kg_m3: 1100.0
-    silicone_youngs_modulus_pa: 750000.0
+    # RTV 25 (Shore 25A): Gent's relation E = 0.0981 (56 + 7.62336 S) / (0.137505 (254 - 2.54 S))
+    # MPa (A. N. Gent, Trans. Inst. Rubber Ind. 34 (1958) 46) gives 0.92 MPa at S = 25.
+    silicone_youngs_modulus_pa: 920000.0
     water_density_kg_m3: 1000.0
     water_kinematic_viscosity_m2_s: 1.0e-6
+    # Inside of the tail for the FE stage (fishtail_twin/fe/, docs/fe_model.md). Dimensions
+    # are the default robot's design choices; materials cite their source.
+    tail_structure:
+      chambers_per_side: 4
+      chamber_length_m: 0.01
+      chamber_inner_wall_m: 0.0015
+      chamber_outer_wall_m: 0.002
+      chamber_cap_m: 0.004
+      channel_width_m: 0.0015
+      channel_height_m: 0.003
+      # PET film (polyester) sheet as strain-limiting layer: E = 2.8-4.1 GPa, nu = 0.37-0.44
+      # (M. F. Ashby, Materials Selection in Mechanical Design, 4th ed. 2011, Table A-3/A-4).
+      neutral_layer_thickness_m: 0.0002
+      neutral_layer_youngs_modulus_pa: 3.0e+9
+      neutral_layer_poisson_ratio: 0.4
+      # Filled silicone rubbers are nearly incompressible: bulk/shear ~ 1e3-1e4 (Treloar,
+      # The Physics of Rubber Elasticity, 3rd ed. 1975, ch. 1); 0.499 gives K/mu = 500.
+      silicone_poisson_ratio: 0.499

@@ -189,6 +189,8 @@ class Chain:
     Args:
         robot: geometry and materials.
         chain: springs, dampers, pressure-torque polynomial, time step and integrator.
+        inertia: link mass properties to use instead of :func:`link_inertia` (e.g. the
+            FE mesh's, :func:`fishtail_twin.fe.modes.fe_link_inertia`).
 
     Attributes:
         n: number of joints (= links).
@@ -203,7 +205,7 @@ class Chain:
         ConfigError: if the chain and the robot disagree on the number of joints.
     """
 
-    def __init__(self, robot: RobotConfig, chain: ChainConfig):
+    def __init__(self, robot: RobotConfig, chain: ChainConfig, inertia: LinkInertia | None = None):
         if chain.n_joints != robot.n_links:
             raise ConfigError(
                 f"expected n_joints = robot n_links = {robot.n_links}, got {chain.n_joints}",
@@ -214,7 +216,7 @@ class Chain:
         self.n: int = chain.n_joints
         self.dt: float = chain.dt_s
         self.lengths = np.asarray(robot.link_length_m, dtype=float)
-        self.inertia = link_inertia(robot)
+        self.inertia = link_inertia(robot) if inertia is None else inertia
         self.stiffness = np.diag(np.asarray(chain.stiffness_nm_per_rad, dtype=float))
         self.damping = np.diag(np.asarray(chain.damping_nms_per_rad, dtype=float))
         self.torque_coeffs = np.asarray(chain.torque_coeffs, dtype=float)

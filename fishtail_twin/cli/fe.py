@@ -1,0 +1,191 @@
+"""``fishtail-twin fe tables|validate|modes``: the nonlinear FE model of the silicone tail."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import sys
+from pathlib import Path
+
+from fishtail_twin.cli._common import add_config_argument, print_json
+from fishtail_twin.errors import InputError
+
+COMMAND = "fe"
+HELP = (
+    "nonlinear finite-element model of the tail (NGSolve): the chain's tip-force and "
+    "pressure tables, validation cases, bending modes"
+)
+_CASES = ("beam", "uniaxial", "inflation")
+
+
+def _positive(kind):
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not (value > 0 and math.isfinite(value)):
+            raise argparse.ArgumentTypeError(f"expected a value > 0, got {text!r}")
+        return value
+
+    return parse
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    sub = parser.add_subparsers(dest="fe_command", metavar="ACTION", required=True)
+    t = sub.add_parser("tables", help="tip_force.csv and pressure.csv for `calibrate`")
+    add_config_argument(t)
+    t.add_argument("--out", default="out/fe", metavar="DIR", help="output directory (out/fe)")
+    t.add_argument("--mesh-size", type=_positive(float), metavar="M", help="maxh, m (fe.yaml)")
+    t.add_argument("--order", type=_positive(int), metavar="P", help="element order (fe.yaml)")
+    t.add_argument("--levels", type=_positive(int), metavar="N", help="non-zero rows per table")
+    t.add_argument("--no-vtu", action="store_true", help="skip the ParaView VTU files")
+    t.add_argument("--plot", action="store_true", help="write Fig. 3 (deformed sections)")
+    t.add_argument("--json", action="store_true", help="print the run summary as JSON")
+    v = sub.add_parser("validate", help="the FE model against analytic solutions")
+    v.add_argument("case", choices=(*_CASES, "all"))
+    add_config_argument(v)
+    v.add_argument("--mesh-size", type=_positive(float), metavar="M", help="maxh, m")
+    v.add_argument("--json", action="store_true", help="print the records as JSON")
+    m = sub.add_parser("modes", help="bending frequencies in air, linearized at rest")
+    add_config_argument(m)
+    m.add_argument("--mesh-size", type=_positive(float), metavar="M", help="maxh, m (fe.yaml)")
+    m.add_argument("--order", type=_positive(int), metavar="P", help="element order (fe.yaml)")
+    m.add_argument("--json", action="store_true", help="print as JSON")
+
+
+def _settings(args):
+    from fishtail_twin.config import load_config, load_fe_config
+
+    cfg = load_config(args.config)
+    fe = load_fe_config(args.config)
+    order = getattr(args, "order", None) or fe.element_order
+    if order < 2:
+        raise InputError(f"--order: expected >= 2 (Taylor-Hood elements), got {order}")
+    if getattr(args, "levels", None):
+        fe = dataclasses.replace(fe, table_levels=args.levels)
+    mesh_size = getattr(args, "mesh_size", None) or fe.mesh_size_m
+    return cfg, fe, order, mesh_size
+
+
+def _say(quiet: bool):
+    def say(message: str) -> None:
+        if not quiet:
+            print(message, file=sys.stderr, flush=True)
+
+    return say
+
+
+def _tables(args) -> int:
+    from fishtail_twin.fe.plots import plot_deformed_sections
+    from fishtail_twin.fe.solve import FeSolveError
+    from fishtail_twin.fe.tables import run_tables
+
+    cfg, fe, order, mesh_size = _settings(args)
+    out = Path(args.out)
+    command = "fishtail-twin " + " ".join(sys.argv[1:]) if sys.argv[1:2] == ["fe"] else "fe tables"
+    summary, results = run_tables(
+        cfg.robot,
+        fe,
+        cfg.pump.rated_pressure_pa,
+        out,
+        mesh_size,
+        order,
+        command,
+        vtu=not args.no_vtu,
+        progress=_say(args.json),
+    )
+    if args.plot and results["pressure"].load:
+        summary["fig3"] = str(plot_deformed_sections(results["pressure"], out / "fig3.png"))
+    if args.json:
+        print_json(summary)
+    else:
+        print(f"wrote {summary['tip_force_csv']} and {summary['pressure_csv']}")
+        print(
+            f"mesh {summary['mesh_size_m']:g} m: {summary['elements']} tetrahedra, "
+            f"{summary['dofs']} dofs (order {order}); {summary['newton_steps']} Newton steps, "
+            f"{summary['seconds_per_newton_step']:.2f} s each; {summary['wall_time_s']:.0f} s"
+        )
+        print(f"largest principal stretch: {summary['max_principal_stretch']:.3f}")
+        if "fig3" in summary:
+            print(f"wrote {summary['fig3']}")
+    if summary["errors"]:
+        r = results["pressure"] if results["pressure"].error else results["tip_force"]
+        raise FeSolveError(
+            "; ".join(summary["errors"]) + " (the rows reached were written)",
+            failed_load=math.nan,
+            reached=r.load[-1] if r.load else 0.0,
+        )
+    return 0
+
+
+def _validate(args) -> int:
+    from fishtail_twin.fe.validation import run_case
+
+    cfg, fe, _, _ = _settings(args)
+    names = _CASES if args.case == "all" else (args.case,)
+    records = []
+    for name in names:
+        kwargs = {"mesh_size_m": args.mesh_size} if args.mesh_size else {}
+        records.extend(run_case(name, cfg.robot, fe, **kwargs))
+    if args.json:
+        print_json(records)
+        return 0
+    print(f"{'case':<10} {'computed':>12} {'reference':>12} {'rel_error':>10}  params")
+    for r in records:
+        params = ", ".join(
+            f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in r["params"].items()
+        )
+        print(
+            f"{r['case']:<10} {r['computed']:>12.6g} {r['reference']:>12.6g} "
+            f"{100 * r['rel_error']:>+9.3f} %  {params}"
+        )
+    return 0
+
+
+def _modes(args) -> int:
+    from fishtail_twin.core.chain import Chain
+    from fishtail_twin.fe.modes import bending_modes, fe_link_inertia, modes_problem
+
+    cfg, fe, order, mesh_size = _settings(args)
+    problem = modes_problem(cfg.robot, fe, mesh_size, order)
+    modes = bending_modes(problem, fe.modes_count)
+    inertia = fe_link_inertia(problem, cfg.robot)
+    chain_hz = Chain(cfg.robot, cfg.chain, inertia=inertia).natural_frequencies()
+    lateral = [m["frequency_hz"] for m in modes if m["lateral_share"] > 0.5]
+    out = {
+        "mesh_size_m": mesh_size,
+        "order": order,
+        "dofs": problem.ndof,
+        "modes": modes,
+        "lateral_bending_hz": lateral,
+        "chain_natural_frequencies_fe_inertia_hz": chain_hz.tolist(),
+        "chain_config": cfg.directory,
+        "first_lateral_rel_difference": (chain_hz[0] - lateral[0]) / lateral[0]
+        if lateral
+        else None,
+        "fe_link_mass_kg": inertia.mass.tolist(),
+        "fe_link_inertia_joint_kg_m2": inertia.inertia_joint.tolist(),
+    }
+    if args.json:
+        print_json(out)
+        return 0
+    print(f"FE modes in air (mesh {mesh_size:g} m, order {order}, {problem.ndof} dofs):")
+    for i, m in enumerate(modes, 1):
+        kind = "lateral bending" if m["lateral_share"] > 0.5 else "other"
+        print(f"  {i}: {m['frequency_hz']:8.3f} Hz  ({kind}, u_y share {m['lateral_share']:.2f})")
+    print(
+        "chain ("
+        + cfg.directory
+        + "/chain.yaml) with FE-derived inertia: "
+        + ", ".join(f"{f:.3f}" for f in chain_hz)
+        + " Hz"
+    )
+    if lateral:
+        print(f"first lateral mode: chain vs FE {100 * out['first_lateral_rel_difference']:+.1f} %")
+    return 0
+
+
+def run(args: argparse.Namespace) -> int:
+    return {"tables": _tables, "validate": _validate, "modes": _modes}[args.fe_command](args)

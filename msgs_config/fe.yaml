@@ -1,0 +1,18 @@
+# Numerical settings of the finite-element stage (`fishtail-twin fe`, fishtail_twin/fe/).
+# Geometry and materials come from robot.yaml; the pressure table runs up to pump.yaml's
+# rated_pressure_pa. Mesh study behind the default mesh size: docs/fe_model.md.
+/fishtail/fe:
+  ros__parameters:
+    mesh_size_m: 0.008
+    mesh_grading: 0.8
+    element_order: 2
+    tip_force_max_n: 0.5
+    table_levels: 8
+    load_increments_per_level: 1
+    max_step_halvings: 6
+    newton_tolerance: 1.0e-5
+    newton_max_iterations: 25
+    rigid_fin_stiffness_factor: 1000.0
+    modes_count: 8
+    midline_samples_per_bar: 8
+    threads: 2
