@@ -368,7 +368,10 @@ class FeConfig:
     mesh_grading: float = _f("1", "0..1", "netgen grading: growth of elements off thin walls")
     element_order: int = _f("1", ">=1", "displacement order p (pressure p - 1, Taylor-Hood)")
     tip_force_max_n: float = _f("N", ">0", "largest tip force of the tip-force table")
-    table_levels: int = _f("1", ">=1", "non-zero load levels per table (plus the zero row)")
+    tip_force_levels: int = _f("1", ">=1", "non-zero rows of the tip-force table")
+    pressure_levels: int = _f(
+        "1", ">=1", "non-zero rows of the pressure table, evenly up to the rated pressure"
+    )
     load_increments_per_level: int = _f("1", ">=1", "Newton load steps between table rows")
     max_step_halvings: int = _f("1", ">=0", "load-step bisections before Newton gives up")
     newton_tolerance: float = _f(

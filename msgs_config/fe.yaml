@@ -7,7 +7,9 @@
     mesh_grading: 0.8
     element_order: 2
     tip_force_max_n: 0.5
-    table_levels: 8
+    tip_force_levels: 8
+    # fine steps: the table stops where Newton fails (docs/fe_model.md: chamber ballooning)
+    pressure_levels: 24
     load_increments_per_level: 1
     max_step_halvings: 6
     newton_tolerance: 1.0e-5

@@ -39,7 +39,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     t.add_argument("--out", default="out/fe", metavar="DIR", help="output directory (out/fe)")
     t.add_argument("--mesh-size", type=_positive(float), metavar="M", help="maxh, m (fe.yaml)")
     t.add_argument("--order", type=_positive(int), metavar="P", help="element order (fe.yaml)")
-    t.add_argument("--levels", type=_positive(int), metavar="N", help="non-zero rows per table")
+    t.add_argument(
+        "--levels",
+        type=_positive(int),
+        nargs=2,
+        metavar=("NF", "NP"),
+        help="non-zero rows of the tip-force and pressure tables (fe.yaml)",
+    )
     t.add_argument("--no-vtu", action="store_true", help="skip the ParaView VTU files")
     t.add_argument("--plot", action="store_true", help="write Fig. 3 (deformed sections)")
     t.add_argument("--json", action="store_true", help="print the run summary as JSON")
@@ -48,6 +54,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_config_argument(v)
     v.add_argument("--mesh-size", type=_positive(float), metavar="M", help="maxh, m")
     v.add_argument("--json", action="store_true", help="print the records as JSON")
+    st = sub.add_parser("mesh-study", help="joint angles against the mesh size (Markdown)")
+    add_config_argument(st)
+    st.add_argument("--sizes", default="0.015,0.008,0.006", help="maxh list, m")
+    st.add_argument("--pressure", type=_positive(float), default=9e4, help="Pa (below the limit)")
+    st.add_argument("--pressure-steps", type=_positive(int), default=4)
+    st.add_argument("--out", default="docs/fe_mesh_study.md", metavar="FILE.md")
+    st.add_argument("--threads", type=_positive(int), help="TaskManager threads (fe.yaml)")
     m = sub.add_parser("modes", help="bending frequencies in air, linearized at rest")
     add_config_argument(m)
     m.add_argument("--mesh-size", type=_positive(float), metavar="M", help="maxh, m (fe.yaml)")
@@ -64,7 +77,9 @@ def _settings(args):
     if order < 2:
         raise InputError(f"--order: expected >= 2 (Taylor-Hood elements), got {order}")
     if getattr(args, "levels", None):
-        fe = dataclasses.replace(fe, table_levels=args.levels)
+        fe = dataclasses.replace(
+            fe, tip_force_levels=args.levels[0], pressure_levels=args.levels[1]
+        )
     mesh_size = getattr(args, "mesh_size", None) or fe.mesh_size_m
     return cfg, fe, order, mesh_size
 
@@ -187,5 +202,31 @@ def _modes(args) -> int:
     return 0
 
 
+def _mesh_study(args) -> int:
+    from fishtail_twin.fe.study import run_mesh_study, with_threads, write_mesh_study
+
+    cfg, fe, order, _ = _settings(args)
+    try:
+        sizes = [float(v) for v in args.sizes.split(",")]
+    except ValueError:
+        raise InputError(f"--sizes: expected comma-separated numbers, got {args.sizes!r}") from None
+    if args.threads:
+        fe = with_threads(fe, args.threads)
+    rows = run_mesh_study(
+        cfg.robot,
+        fe,
+        sorted(sizes, reverse=True),
+        args.pressure,
+        args.pressure_steps,
+        order,
+        _say(False),
+    )
+    command = "fishtail-twin " + " ".join(sys.argv[1:])
+    path = write_mesh_study(rows, Path(args.out), command, order)
+    print(path.read_text())
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
-    return {"tables": _tables, "validate": _validate, "modes": _modes}[args.fe_command](args)
+    actions = {"tables": _tables, "validate": _validate, "modes": _modes, "mesh-study": _mesh_study}
+    return actions[args.fe_command](args)

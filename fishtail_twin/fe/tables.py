@@ -90,11 +90,15 @@ def max_principal_stretch(problem: TailProblem) -> float:
 
 
 def _deformed(problem: TailProblem, points: np.ndarray) -> np.ndarray:
-    """X + u at reference points (K, 3) inside or on the mesh, (K, 3), m."""
+    """X + u at reference points (K, 3), m; NaN rows for points outside the mesh."""
     mesh = problem.mesh
     mp = mesh(points[:, 0], points[:, 1], points[:, 2])
-    u = np.asarray(problem.displacement()(mp)).reshape(-1, 3)
-    return points + u
+    found = mp["nr"] >= 0
+    out = np.full_like(points, np.nan)
+    if np.any(found):
+        u = np.asarray(problem.displacement()(mp[found])).reshape(-1, 3)
+        out[found] = points[found] + u
+    return out
 
 
 def joint_angles(problem: TailProblem, robot: RobotConfig, per_bar: int) -> np.ndarray:
@@ -102,6 +106,8 @@ def joint_angles(problem: TailProblem, robot: RobotConfig, per_bar: int) -> np.n
     s, w, bar = midline_stations(robot.link_length_m, per_bar)
     ref = np.column_stack([-s, np.zeros_like(s), np.zeros_like(s)])
     xy = _deformed(problem, ref)[:, :2]
+    if not np.all(np.isfinite(xy)):  # programming error: the midline is inside the mesh
+        raise RuntimeError("a midline station is outside the mesh")
     return fit_joint_angles(robot.link_length_m, s, w, bar, xy)
 
 
@@ -185,9 +191,11 @@ def write_table(result: TableResult, path: Path, note: str) -> Path:
 
 
 def table_levels(kind: str, fe: FeConfig, rated_pressure_pa: float) -> np.ndarray:
-    """Load levels of a table: 0 and ``fe.table_levels`` equal steps to the maximum."""
-    top = fe.tip_force_max_n if kind == "tip_force" else rated_pressure_pa
-    return np.linspace(0.0, top, fe.table_levels + 1)
+    """Load levels of a table: 0 and equal steps to the maximum (``fe.tip_force_levels``
+    to ``tip_force_max_n``; ``fe.pressure_levels`` to the rated pressure)."""
+    if kind == "tip_force":
+        return np.linspace(0.0, fe.tip_force_max_n, fe.tip_force_levels + 1)
+    return np.linspace(0.0, rated_pressure_pa, fe.pressure_levels + 1)
 
 
 def run_tables(

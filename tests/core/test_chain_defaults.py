@@ -11,9 +11,14 @@ from fishtail_twin.cli import main
 from fishtail_twin.core import chain_defaults as cd
 from fishtail_twin.core.chain import Chain
 
+#: The beam-theory chain.yaml was derived with the placeholder E = 0.75 MPa, before the FE
+#: stage cited RTV 25's modulus (0.92 MPa, Gent 1958) in robot.yaml.
+BEAM_DERIVATION_E_PA = 0.75e6
+
 
 def test_chain_yaml_holds_the_derived_defaults(cfg):
-    derived, e = cd.default_chain_config(cfg.robot, cfg.chain)
+    robot = dataclasses.replace(cfg.robot, silicone_youngs_modulus_pa=BEAM_DERIVATION_E_PA)
+    derived, e = cd.default_chain_config(robot, cfg.chain)
     # chain.yaml stores 4 significant digits of the derivation
     for key in ("stiffness_nm_per_rad", "damping_nms_per_rad", "torque_poly_coeffs"):
         np.testing.assert_allclose(getattr(cfg.chain, key), getattr(derived, key), rtol=5e-4)
@@ -23,7 +28,8 @@ def test_chain_yaml_holds_the_derived_defaults(cfg):
 def test_beam_stiffness_by_hand(cfg):
     # bar 1: t = 0.023125 m (mid-bar of the 0.025 -> 0.010 m taper), E = 0.75 MPa, h = 0.05 m
     k1 = 0.75e6 * 0.05 * 0.023125**3 / 12 / 0.03
-    np.testing.assert_allclose(cd.beam_stiffness(cfg.robot)[0], k1, rtol=1e-14)
+    robot = dataclasses.replace(cfg.robot, silicone_youngs_modulus_pa=BEAM_DERIVATION_E_PA)
+    np.testing.assert_allclose(cd.beam_stiffness(robot)[0], k1, rtol=1e-14)
 
 
 def test_strip_added_mass_one_link(one_link):
