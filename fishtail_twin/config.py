@@ -380,7 +380,6 @@ class FeConfig:
     newton_max_iterations: int = _f("1", ">=1", "iterations per load step")
     rigid_fin_stiffness_factor: float = _f("1", ">0", "E_fin / E_silicone (modes only)")
     modes_count: int = _f("1", ">=1", "eigenpairs computed by fe modes")
-    midline_samples_per_bar: int = _f("1", ">=1", "Gauss points per bar of the midline fit")
     threads: int = _f("1", ">=1", "NGSolve TaskManager threads")
 
     def __post_init__(self) -> None:

@@ -11,10 +11,9 @@
     # fine steps: the table stops where Newton fails (docs/fe_model.md: chamber ballooning)
     pressure_levels: 24
     load_increments_per_level: 1
-    max_step_halvings: 6
+    max_step_halvings: 3
     newton_tolerance: 1.0e-5
-    newton_max_iterations: 25
+    newton_max_iterations: 15
     rigid_fin_stiffness_factor: 1000.0
     modes_count: 8
-    midline_samples_per_bar: 8
     threads: 2

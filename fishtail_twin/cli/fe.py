@@ -168,7 +168,7 @@ def _modes(args) -> int:
     modes = bending_modes(problem, fe.modes_count)
     inertia = fe_link_inertia(problem, cfg.robot)
     chain_hz = Chain(cfg.robot, cfg.chain, inertia=inertia).natural_frequencies()
-    lateral = [m["frequency_hz"] for m in modes if m["lateral_share"] > 0.5]
+    lateral = [m["frequency_hz"] for m in modes if m["lateral_bending"]]
     out = {
         "mesh_size_m": mesh_size,
         "order": order,
@@ -188,8 +188,11 @@ def _modes(args) -> int:
         return 0
     print(f"FE modes in air (mesh {mesh_size:g} m, order {order}, {problem.ndof} dofs):")
     for i, m in enumerate(modes, 1):
-        kind = "lateral bending" if m["lateral_share"] > 0.5 else "other"
-        print(f"  {i}: {m['frequency_hz']:8.3f} Hz  ({kind}, u_y share {m['lateral_share']:.2f})")
+        kind = "lateral bending" if m["lateral_bending"] else "other"
+        print(
+            f"  {i}: {m['frequency_hz']:8.3f} Hz  ({kind}; u_y share {m['lateral_share']:.2f},"
+            f" z-symmetry {m['z_symmetry']:.2f})"
+        )
     print(
         "chain ("
         + cfg.directory

@@ -6,7 +6,9 @@ pressure blocks) and M = int rho u . v dV (displacement block only). Solved with
 shift-invert mode about a small negative shift (scipy.sparse.linalg.eigsh). The rigid
 caudal fin is the equivalent block of :func:`fishtail_twin.fe.geometry.fin_block_density`
 with E = ``rigid_fin_stiffness_factor`` x the silicone's. A mode is classed as lateral
-(in-plane, the chain's plane) bending when most of its kinetic energy is in u_y.
+(in-plane, the chain's plane) bending when most of its kinetic energy is in u_y and u_y is
+even in z along the midline (torsion about x also moves the tall section in y, but oddly
+in z).
 
 :func:`fe_link_inertia` integrates the mass, centre and inertia about +z of each bar's
 slice of the same mesh (chambers hollow, taper exact; the fin block lumped into bar N),
@@ -82,14 +84,43 @@ def bending_modes(problem: TailProblem, count: int) -> list[dict]:
         comp[offset : offset + space.ndof] = c
         offset += space.ndof
     comp = comp[free]
+    mesh = problem.mesh
+    xs = np.linspace(-0.9 * _length(mesh), -0.1 * _length(mesh), 9)
+    z0 = 0.25 * _height(mesh)
+    up = mesh(xs, 0.0 * xs, z0 + 0.0 * xs)
+    down = mesh(xs, 0.0 * xs, -z0 + 0.0 * xs)
     for i in order:
         v = vecs[:, i]
         e_total = float(v @ (mm @ v))
         vy = np.where(comp == 1, v, 0.0)
         share = float(vy @ (mm @ vy)) / e_total if e_total > 0 else 0.0
         omega2 = max(float(vals[i]), 0.0)
-        out.append({"frequency_hz": float(np.sqrt(omega2) / (2 * np.pi)), "lateral_share": share})
+        problem.gfu.vec[:] = 0.0
+        problem.gfu.vec.FV().NumPy()[free] = v
+        uy = problem.gfu.components[1]
+        a, b = np.asarray(uy(up)).ravel(), np.asarray(uy(down)).ravel()
+        even = float(np.abs(a + b).sum() / max(np.abs(a).sum() + np.abs(b).sum(), 1e-300))
+        out.append(
+            {
+                "frequency_hz": float(np.sqrt(omega2) / (2 * np.pi)),
+                "lateral_share": share,
+                "z_symmetry": even,
+                "lateral_bending": share > 0.5 and even > 0.8,
+            }
+        )
+    problem.gfu.vec[:] = 0.0
     return out
+
+
+def _length(mesh) -> float:
+    """Tail length: the extent of the silicone along -x, m."""
+    pts = np.array([v.point for v in mesh.vertices])
+    return float(-pts[:, 0].min())
+
+
+def _height(mesh) -> float:
+    pts = np.array([v.point for v in mesh.vertices])
+    return float(pts[:, 2].max() - pts[:, 2].min())
 
 
 def fe_link_inertia(problem: TailProblem, robot: RobotConfig) -> LinkInertia:

@@ -1,46 +1,33 @@
 """Reduction of a deformed FE tail to the chain's joint angles (one rule for both tables).
 
-Rule: the best-fit N-bar polyline of the deformed neutral-layer midline. The midline is
-the material line y = 0, z = 0 (the neutral layer at mid-height), x in [-L, 0]. The
-polyline has the chain's bars (lengths L_i, joint 1 fixed at the clamped root, the
-origin) and absolute angles phi_i (:mod:`fishtail_twin.core.kinematics`: bar i points
-along -(cos phi_i, sin phi_i) from joint i). Material point s (arc length from the root in
-the reference state) of bar i sits at r_i + (s - S_i) d(phi_i) on the polyline and at
-m(s) = X(s) + u(X(s)) on the deformed midline (its x-y components). The angles minimise
+Rule: the polyline through the deformed joint positions. The midline is the material
+line y = 0, z = 0 (the neutral layer at mid-height); the chain's joints sit on it at the
+reference points X_j = (-(L_1 + ... + L_(j-1)), 0, 0), j = 1..N, and the tail end at
+X_(N+1) = (-L, 0, 0). After deformation they are at x_j = X_j + u(X_j). Bar i is the chord
+from x_i to x_(i+1); its absolute angle phi_i follows
+:mod:`fishtail_twin.core.kinematics` (bar i points along -(cos phi_i, sin phi_i) from
+joint i), and the joint angles are q_i = phi_i - phi_(i-1) (phi_0 = 0, the clamped root),
+positive counter-clockwise about +z, so a tail bent toward -y has q > 0.
 
-    sum over Gauss points s_k of each bar: w_k |m(s_k) - r(s_k; phi)|^2
-
-(Gauss-Newton from the chord angles of the deformed joint points; the problem is nearly
-linear and converges in a few iterations). Joint angles q_i = phi_i - phi_(i-1), positive
-counter-clockwise about +z, so a tail bent toward -y has q > 0. The fit weights every bar's
-material equally and is the same for the tip-force and the pressure tables.
+Why chords and not a least-squares fit of the whole midline: the chambers concentrate the
+bending between the joints (one chamber per bar by default), and a least-squares fit with
+rigid bars then trades angle between neighbouring joints (the last angle even changed
+sign at 87.5 kPa), while each chord is the mean direction of its bar's material and the
+polyline passes through the points where the chain has its joints. The neutral layer is
+nearly inextensible, so the chords keep the bar lengths (the largest change is reported
+by :func:`chord_stretch`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["midline_stations", "fit_joint_angles", "chord_angles"]
+__all__ = ["joint_reference_x", "chord_angles", "joint_angles_from_points", "chord_stretch"]
 
 
-def midline_stations(lengths, per_bar: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Gauss-Legendre stations along the bars.
-
-    Returns:
-        (s, weight, bar): arc length from the root (K,), m; quadrature weight (K,), m; bar
-        index of each station (K,).
-    """
-    g, gw = np.polynomial.legendre.leggauss(per_bar)
-    lengths = np.asarray(lengths, dtype=float)
-    starts = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
-    s = (starts[:, None] + 0.5 * lengths[:, None] * (g[None, :] + 1.0)).ravel()
-    w = (0.5 * lengths[:, None] * gw[None, :]).ravel()
-    bar = np.repeat(np.arange(lengths.size), per_bar)
-    return s, w, bar
-
-
-def _direction(phi: np.ndarray) -> np.ndarray:
-    return -np.stack([np.cos(phi), np.sin(phi)], axis=-1)
+def joint_reference_x(lengths) -> np.ndarray:
+    """x of the joints and of the tail end in the reference state, (N + 1,), m."""
+    return -np.concatenate([[0.0], np.cumsum(np.asarray(lengths, dtype=float))])
 
 
 def chord_angles(joint_xy: np.ndarray) -> np.ndarray:
@@ -49,45 +36,12 @@ def chord_angles(joint_xy: np.ndarray) -> np.ndarray:
     return np.arctan2(-d[:, 1], -d[:, 0])
 
 
-def fit_joint_angles(
-    lengths,
-    s: np.ndarray,
-    weight: np.ndarray,
-    bar: np.ndarray,
-    midline_xy: np.ndarray,
-    phi0: np.ndarray | None = None,
-    iterations: int = 20,
-) -> np.ndarray:
-    """Joint angles q (N,), rad, of the polyline that best fits ``midline_xy`` (K, 2), m.
+def joint_angles_from_points(joint_xy: np.ndarray) -> np.ndarray:
+    """Joint angles q (N,), rad, of the polyline through the deformed points (N + 1, 2)."""
+    return np.diff(np.concatenate([[0.0], chord_angles(joint_xy)]))
 
-    Args:
-        lengths: bar lengths L_i, (N,), m.
-        s, weight, bar: the stations (:func:`midline_stations`).
-        midline_xy: deformed x-y position of each station, (K, 2), m.
-        phi0: starting absolute angles (default: zero).
-    """
-    lengths = np.asarray(lengths, dtype=float)
-    n = lengths.size
-    starts = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
-    arm = s - starts[bar]
-    sw = np.sqrt(weight)
-    phi = np.zeros(n) if phi0 is None else np.asarray(phi0, dtype=float).copy()
-    for _ in range(iterations):
-        d = _direction(phi)  # (N, 2)
-        joints = np.concatenate([np.zeros((1, 2)), np.cumsum(lengths[:, None] * d, axis=0)])
-        r = joints[bar] + arm[:, None] * d[bar]
-        res = (r - midline_xy) * sw[:, None]
-        # d r / d phi_j: L_j d'(phi_j) for bars before the station's, arm d'(phi_i) on its own
-        dd = np.stack([np.sin(phi), -np.cos(phi)], axis=-1)  # d d / d phi
-        jac = np.zeros((s.size, 2, n))
-        for j in range(n):
-            before = bar > j
-            jac[before, :, j] = lengths[j] * dd[j]
-            own = bar == j
-            jac[own, :, j] = arm[own, None] * dd[j]
-        jac *= sw[:, None, None]
-        step, *_ = np.linalg.lstsq(jac.reshape(-1, n), -res.ravel(), rcond=None)
-        phi += step
-        if np.max(np.abs(step)) < 1e-13:
-            break
-    return np.diff(np.concatenate([[0.0], phi]))
+
+def chord_stretch(joint_xy: np.ndarray, lengths) -> np.ndarray:
+    """Chord length / bar length of each bar, (N,)."""
+    d = np.diff(np.asarray(joint_xy, dtype=float), axis=0)
+    return np.linalg.norm(d, axis=1) / np.asarray(lengths, dtype=float)

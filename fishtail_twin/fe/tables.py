@@ -23,7 +23,7 @@ import numpy as np
 from fishtail_twin.config import FeConfig, RobotConfig
 from fishtail_twin.fe.geometry import mesh_tail, section_outlines
 from fishtail_twin.fe.model import TailProblem, silicone
-from fishtail_twin.fe.reduction import fit_joint_angles, midline_stations
+from fishtail_twin.fe.reduction import joint_angles_from_points, joint_reference_x
 from fishtail_twin.fe.solve import FeSolveError, NewtonStats, solve_levels
 
 __all__ = ["TableResult", "tail_problem", "run_table", "run_tables", "write_table"]
@@ -101,14 +101,15 @@ def _deformed(problem: TailProblem, points: np.ndarray) -> np.ndarray:
     return out
 
 
-def joint_angles(problem: TailProblem, robot: RobotConfig, per_bar: int) -> np.ndarray:
+def joint_angles(problem: TailProblem, robot: RobotConfig) -> np.ndarray:
     """The reduction rule of :mod:`fishtail_twin.fe.reduction` on the current state, (N,)."""
-    s, w, bar = midline_stations(robot.link_length_m, per_bar)
-    ref = np.column_stack([-s, np.zeros_like(s), np.zeros_like(s)])
+    x = joint_reference_x(robot.link_length_m)
+    ref = np.column_stack([x, np.zeros_like(x), np.zeros_like(x)])
+    ref[-1, 0] += 1e-9  # the tail end, just inside the mesh
     xy = _deformed(problem, ref)[:, :2]
     if not np.all(np.isfinite(xy)):  # programming error: the midline is inside the mesh
-        raise RuntimeError("a midline station is outside the mesh")
-    return fit_joint_angles(robot.link_length_m, s, w, bar, xy)
+        raise RuntimeError("a joint point is outside the mesh")
+    return joint_angles_from_points(xy)
 
 
 def run_table(
@@ -120,8 +121,13 @@ def run_table(
     order: int,
     vtu_dir: Path | None = None,
     progress: Callable[[str], None] | None = None,
+    csv: tuple[Path, str] | None = None,
 ) -> TableResult:
-    """Run one table; stops at the first Newton failure (``result.error`` set)."""
+    """Run one table; stops at the first Newton failure (``result.error`` set).
+
+    With ``csv`` = (path, note) the table is rewritten after every converged level, so an
+    interrupted run keeps the rows it reached.
+    """
     import ngsolve as ng
 
     column, unit, _ = KINDS[kind]
@@ -132,7 +138,7 @@ def run_table(
 
     def on_level(level: float) -> None:
         result.load.append(float(level))
-        result.theta.append(joint_angles(problem, robot, fe.midline_samples_per_bar))
+        result.theta.append(joint_angles(problem, robot))
         result.max_stretch.append(max_principal_stretch(problem))
         result.outlines.append([_deformed(problem, p)[:, :2] for p in _inside(outlines)])
         if vtu_dir is not None:
@@ -144,6 +150,8 @@ def run_table(
                 filename=str(vtu_dir / f"{kind}_{len(result.load) - 1:02d}"),
                 subdivision=0,
             ).Do()
+        if csv is not None:
+            write_table(result, *csv)
         if progress:
             progress(
                 f"{kind}: {level:g} {unit} converged, total bending "
@@ -226,19 +234,28 @@ def run_tables(
     ndof = 0
     for kind in KINDS:
         levels = table_levels(kind, fe, rated_pressure_pa)
-        res = run_table(
-            robot, fe, mesh, kind, levels, order, out / "vtu" if vtu else None, progress
-        )
-        results[kind] = res
         ndof = tail_problem(robot, mesh, order, kind).ndof if not ndof else ndof
         note = (
             f"FE table written by `{command}`\n"
             f"NGSolve {ng.__version__}, mesh size {mesh_size_m:g} m (grading "
             f"{fe.mesh_grading:g}), {mesh.ne} tetrahedra, order {order}, {ndof} dofs.\n"
-            "Joint angles: best-fit bar polyline of the deformed neutral-layer midline "
-            "(fishtail_twin/fe/reduction.py)."
+            "Joint angles: polyline through the deformed joint points of the neutral-layer "
+            "midline (fishtail_twin/fe/reduction.py)."
         )
-        files[kind] = str(write_table(res, out / KINDS[kind][2], note))
+        path = out / KINDS[kind][2]
+        res = run_table(
+            robot,
+            fe,
+            mesh,
+            kind,
+            levels,
+            order,
+            out / "vtu" if vtu else None,
+            progress,
+            csv=(path, note),
+        )
+        results[kind] = res
+        files[kind] = str(write_table(res, path, note))
     wall = time.perf_counter() - t0
     newton = sum(r.stats.newton_steps for r in results.values())
     factor = sum(r.stats.factor_seconds for r in results.values())

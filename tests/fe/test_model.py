@@ -96,7 +96,7 @@ def test_newton_failure_names_the_load_level(hollow_box):
     from fishtail_twin.config import load_fe_config
     from fishtail_twin.fe.solve import FeSolveError, solve_levels
 
-    fe = dataclasses.replace(load_fe_config(), max_step_halvings=1, newton_max_iterations=6)
+    fe = dataclasses.replace(load_fe_config(), max_step_halvings=1, newton_max_iterations=4)
     mat = Material(1e6, 0.45, 1000.0)
     problem = TailProblem(hollow_box, {"silicone": mat}, 2, pressure_faces="cav")
     reached = []

@@ -36,8 +36,11 @@ def test_tables_have_the_calibration_format_and_signs(coarse):
     assert press.load[-1] == pytest.approx(9.0e4)
     for table in (tip, press):
         np.testing.assert_allclose(table.theta[0], 0.0, atol=1e-12)  # unloaded row
-        assert np.all(table.theta[1:] > 0)  # -y force, left chambers: tail to -y
-        assert np.all(np.diff(table.theta.sum(axis=1)) > 0)
+        assert np.all(np.diff(table.theta.sum(axis=1)) > 0)  # the tail bends toward -y
+    assert np.all(tip.theta[1:] > 0)  # -y tip force: every joint
+    # left chambers: joints 1-3 bend toward -y; the thin tip bar bends back below
+    # ~100 kPa (measured, docs/fe_model.md), so theta_4 is not checked
+    assert np.all(press.theta[1:, :3] > 0)
     assert 1.0 < summary["max_principal_stretch"] < 3.0
     assert summary["dofs"] > 0 and summary["newton_steps"] >= 6
 
