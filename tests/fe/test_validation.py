@@ -1,9 +1,9 @@
 """FE validation cases against analytic solutions, with the issue's tolerances.
 
 Measured (fishtail-twin fe validate all): uniaxial 1e-14 (exact: the homogeneous solution
-is in the element space), beam -1.6 % at 5 mm (Timoshenko; the 3D clamp is a bit stiffer
-than the beam's), inflation -0.03 % (incompressible Neo-Hookean sphere at 0.8 of its peak
-pressure; the model is nearly incompressible, K/mu = 500).
+is in the element space), beam -1.6 % at 5 mm, -1.2 % at 3.3 mm (Timoshenko; the 3D clamp
+is a bit stiffer than the beam's), inflation -0.03 % (incompressible Neo-Hookean sphere at
+0.8 of its peak pressure; the model is nearly incompressible, K/mu = 500).
 """
 
 from __future__ import annotations
