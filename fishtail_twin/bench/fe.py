@@ -3,14 +3,18 @@ time per Newton step (assembly + factorization + solve)."""
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 import time
 from pathlib import Path
 
 NAME = "fe"
-#: the coarse mesh the tests use (tests/fe/test_tables.py)
+#: the coarse mesh the tests use (tests/fe/test_fe_tables.py): 3 + 3 rows, pressure to 90 kPa
 COARSE_MESH_M = 0.015
+COARSE_LEVELS = 3
+COARSE_PRESSURE_PA = 9.0e4
+SUMMARY = Path(__file__).resolve().parents[2] / "docs" / "fe" / "tables_summary.json"
 
 
 def run(quick: bool = False) -> str:
@@ -22,17 +26,18 @@ def run(quick: bool = False) -> str:
     cfg = load_config()
     fe = load_fe_config()
     rows = []
-    meshes = [("coarse (tests)", COARSE_MESH_M)]
+    coarse = dataclasses.replace(fe, tip_force_levels=COARSE_LEVELS, pressure_levels=COARSE_LEVELS)
+    meshes = [("coarse (tests)", COARSE_MESH_M, coarse, COARSE_PRESSURE_PA)]
     if not quick:
-        meshes.append(("default (fe.yaml)", fe.mesh_size_m))
+        meshes.append(("default (fe.yaml)", fe.mesh_size_m, fe, cfg.pump.rated_pressure_pa))
     load0 = os.getloadavg()[0]
-    for label, size in meshes:
+    for label, size, settings, p_top in meshes:
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
             s, _ = run_tables(
                 cfg.robot,
-                dataclasses.replace(fe),
-                cfg.pump.rated_pressure_pa,
+                settings,
+                p_top,
                 Path(tmp),
                 size,
                 fe.element_order,
@@ -42,6 +47,9 @@ def run(quick: bool = False) -> str:
             wall = time.perf_counter() - t0
         rows.append((label, size, s, wall))
     load1 = os.getloadavg()[0]
+    if quick and SUMMARY.exists():  # the committed full run (docs/fe/), not re-measured
+        s = json.loads(SUMMARY.read_text())
+        rows.append(("default, committed run (docs/fe)", s["mesh_size_m"], s, s["wall_time_s"]))
     lines = [
         "### FE tables (`fishtail-twin fe tables`, both tables, no VTU)",
         "",
@@ -62,6 +70,9 @@ def run(quick: bool = False) -> str:
         f"Threads: {fe.threads} (NGSolve TaskManager). Machine load average "
         f"{load0:.1f} at the start and {load1:.1f} at the end (2 cores, shared): the times "
         "are upper bounds of an idle machine's. The pressure table stops where Newton fails "
-        "(the chambers' ballooning limit, docs/fe_model.md), after its step bisections.",
+        "(the chambers' ballooning limit, docs/fe_model.md), after its step bisections. "
+        "The coarse row is the tests' run (3 + 3 rows, pressure to 90 kPa). With --quick "
+        "the default-mesh row is the committed run's own summary (docs/fe/"
+        "tables_summary.json, machine load about 8 during it), not a new measurement.",
     ]
     return "\n".join(lines)

@@ -8,7 +8,7 @@ import math
 import sys
 from pathlib import Path
 
-from fishtail_twin.cli._common import add_config_argument, print_json
+from fishtail_twin.cli._common import add_config_argument, positive, print_json
 from fishtail_twin.errors import InputError
 
 COMMAND = "fe"
@@ -19,29 +19,16 @@ HELP = (
 _CASES = ("beam", "uniaxial", "inflation")
 
 
-def _positive(kind):
-    def parse(text: str):
-        try:
-            value = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-        if not (value > 0 and math.isfinite(value)):
-            raise argparse.ArgumentTypeError(f"expected a value > 0, got {text!r}")
-        return value
-
-    return parse
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     sub = parser.add_subparsers(dest="fe_command", metavar="ACTION", required=True)
     t = sub.add_parser("tables", help="tip_force.csv and pressure.csv for `calibrate`")
     add_config_argument(t)
     t.add_argument("--out", default="out/fe", metavar="DIR", help="output directory (out/fe)")
-    t.add_argument("--mesh-size", type=_positive(float), metavar="M", help="maxh, m (fe.yaml)")
-    t.add_argument("--order", type=_positive(int), metavar="P", help="element order (fe.yaml)")
+    t.add_argument("--mesh-size", type=positive(float), metavar="M", help="maxh, m (fe.yaml)")
+    t.add_argument("--order", type=positive(int), metavar="P", help="element order (fe.yaml)")
     t.add_argument(
         "--levels",
-        type=_positive(int),
+        type=positive(int),
         nargs=2,
         metavar=("NF", "NP"),
         help="non-zero rows of the tip-force and pressure tables (fe.yaml)",
@@ -52,19 +39,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     v = sub.add_parser("validate", help="the FE model against analytic solutions")
     v.add_argument("case", choices=(*_CASES, "all"))
     add_config_argument(v)
-    v.add_argument("--mesh-size", type=_positive(float), metavar="M", help="maxh, m")
+    v.add_argument("--mesh-size", type=positive(float), metavar="M", help="maxh, m")
     v.add_argument("--json", action="store_true", help="print the records as JSON")
     st = sub.add_parser("mesh-study", help="joint angles against the mesh size (Markdown)")
     add_config_argument(st)
     st.add_argument("--sizes", default="0.015,0.008,0.006", help="maxh list, m")
-    st.add_argument("--pressure", type=_positive(float), default=9e4, help="Pa (below the limit)")
-    st.add_argument("--pressure-steps", type=_positive(int), default=4)
+    st.add_argument("--pressure", type=positive(float), default=9e4, help="Pa (below the limit)")
+    st.add_argument("--pressure-steps", type=positive(int), default=4)
     st.add_argument("--out", default="docs/fe_mesh_study.md", metavar="FILE.md")
-    st.add_argument("--threads", type=_positive(int), help="TaskManager threads (fe.yaml)")
+    st.add_argument("--threads", type=positive(int), help="TaskManager threads (fe.yaml)")
     m = sub.add_parser("modes", help="bending frequencies in air, linearized at rest")
     add_config_argument(m)
-    m.add_argument("--mesh-size", type=_positive(float), metavar="M", help="maxh, m (fe.yaml)")
-    m.add_argument("--order", type=_positive(int), metavar="P", help="element order (fe.yaml)")
+    m.add_argument("--mesh-size", type=positive(float), metavar="M", help="maxh, m (fe.yaml)")
+    m.add_argument("--order", type=positive(int), metavar="P", help="element order (fe.yaml)")
     m.add_argument("--json", action="store_true", help="print as JSON")
 
 

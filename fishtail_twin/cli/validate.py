@@ -8,10 +8,10 @@ shows a table (or ``--json``: a list of {"case", "params", "computed", "referenc
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from typing import Any
 
+from fishtail_twin.cli._common import positive
 from fishtail_twin.errors import InputError
 
 COMMAND = "validate"
@@ -22,40 +22,27 @@ HELP = (
 CASE_NAMES = ("sphere", "spheroid", "wing", "theodorsen", "garrick", "wagner", "naca0012")
 
 
-def _positive(kind):
-    def parse(text: str):
-        try:
-            value = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-        if not (value > 0 and math.isfinite(value)):
-            raise argparse.ArgumentTypeError(f"expected a value > 0, got {text!r}")
-        return value
-
-    return parse
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("case", choices=(*CASE_NAMES, "all"), help="validation case")
-    parser.add_argument("--k", type=_positive(float), help="reduced frequency omega b / U")
+    parser.add_argument("--k", type=positive(float), help="reduced frequency omega b / U")
     parser.add_argument("--motion", choices=("heave", "pitch"), help="theodorsen motion")
     parser.add_argument("--pivot", type=float, help="pitch axis, chord fraction from the LE")
     parser.add_argument(
         "--amplitude",
-        type=_positive(float),
+        type=positive(float),
         help="heave h0/c, or pitch amplitude in rad (theodorsen --motion pitch)",
     )
     parser.add_argument(
         "--aspect-ratio",
-        type=_positive(float),
+        type=positive(float),
         help="wing span/chord, or a/b of the spheroid",
     )
     parser.add_argument(
         "--panels",
-        type=_positive(int),
+        type=positive(int),
         help="resolution: rings along the sphere/spheroid, or chordwise panels per side",
     )
-    parser.add_argument("--dt-per-cycle", type=_positive(int), help="time steps per cycle")
+    parser.add_argument("--dt-per-cycle", type=positive(int), help="time steps per cycle")
     parser.add_argument("--json", action="store_true", help="print the records as JSON")
     parser.add_argument("--plot", metavar="FIG.png", help="write a plot of the case's curves")
 

@@ -157,6 +157,17 @@ def _mirror(points):
     return [(x, -y) for x, y in points][::-1]
 
 
+def _chamber_polygon(d: TailDims, xc: float) -> list[tuple[float, float]]:
+    """The y > 0 chamber centred at ``xc`` in the x-y plane, counter-clockwise, m."""
+    xa, xb = xc - d.chamber_length / 2, xc + d.chamber_length / 2
+    return [
+        (xa, d.y_inner),
+        (xb, d.y_inner),
+        (xb, float(d.chamber_y_outer(xb))),
+        (xa, float(d.chamber_y_outer(xa))),
+    ]
+
+
 def _half(d: TailDims, side: int):
     """One half of the tail (side +1: y > 0, -1: y < 0) with its cavity cut out."""
     from netgen.occ import Fuse
@@ -167,13 +178,7 @@ def _half(d: TailDims, side: int):
     cavities = []
     zc, hc = -h / 2 + d.z_cap, h - 2 * d.z_cap
     for xc in d.chamber_x:
-        xa, xb = xc - d.chamber_length / 2, xc + d.chamber_length / 2
-        pts = [
-            (xa, d.y_inner),
-            (xb, d.y_inner),
-            (xb, float(d.chamber_y_outer(xb))),
-            (xa, float(d.chamber_y_outer(xa))),
-        ]
+        pts = _chamber_polygon(d, xc)
         cavities.append(_prism(pts if side > 0 else _mirror(pts), zc, hc))
     y0, y1, zh = d.channel
     xa, xb = float(d.chamber_x[-1]), float(d.chamber_x[0])
@@ -286,12 +291,5 @@ def section_outlines(robot: RobotConfig, points_per_m: float = 4000.0) -> list[n
     ]
     for side in (1, -1):
         for xc in d.chamber_x:
-            xa, xb = xc - d.chamber_length / 2, xc + d.chamber_length / 2
-            pts = [
-                (xa, d.y_inner),
-                (xb, d.y_inner),
-                (xb, float(d.chamber_y_outer(xb))),
-                (xa, float(d.chamber_y_outer(xa))),
-            ]
-            lines.append(polyline([(x, side * y) for x, y in pts]))
+            lines.append(polyline([(x, side * y) for x, y in _chamber_polygon(d, xc)]))
     return lines

@@ -49,6 +49,7 @@ from fishtail_twin.config import RobotConfig
 __all__ = [
     "Material",
     "silicone",
+    "neutral_membrane",
     "TailProblem",
     "neo_hookean_energy",
     "membrane_energy",
@@ -80,6 +81,17 @@ class Material:
     def kappa(self) -> float:
         """Bulk modulus E / (3 (1 - 2 nu)), Pa."""
         return self.youngs_modulus_pa / (3.0 * (1.0 - 2.0 * self.poisson_ratio))
+
+
+def neutral_membrane(robot: RobotConfig) -> tuple[str, float, float, float]:
+    """The neutral layer as :class:`TailProblem`'s ``membrane`` argument."""
+    s = robot.tail_structure
+    return (
+        "neutral",
+        s.neutral_layer_thickness_m,
+        s.neutral_layer_youngs_modulus_pa,
+        s.neutral_layer_poisson_ratio,
+    )
 
 
 def silicone(robot: RobotConfig) -> Material:

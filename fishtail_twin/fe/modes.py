@@ -22,7 +22,7 @@ import numpy as np
 from fishtail_twin.config import FeConfig, RobotConfig
 from fishtail_twin.core.chain import LinkInertia
 from fishtail_twin.fe.geometry import fin_block_density, mesh_tail
-from fishtail_twin.fe.model import Material, TailProblem, silicone
+from fishtail_twin.fe.model import Material, TailProblem, neutral_membrane, silicone
 
 __all__ = ["modes_problem", "bending_modes", "fe_link_inertia"]
 
@@ -36,13 +36,7 @@ def modes_problem(robot: RobotConfig, fe: FeConfig, mesh_size_m: float, order: i
         sil.poisson_ratio,
         fin_block_density(robot),
     )
-    s = robot.tail_structure
-    membrane = (
-        "neutral",
-        s.neutral_layer_thickness_m,
-        s.neutral_layer_youngs_modulus_pa,
-        s.neutral_layer_poisson_ratio,
-    )
+    membrane = neutral_membrane(robot)
     return TailProblem(mesh, {"silicone": sil, "fin": fin}, order, membrane=membrane)
 
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from fishtail_twin.config import FeConfig, RobotConfig
 from fishtail_twin.fe.geometry import mesh_tail, section_outlines
-from fishtail_twin.fe.model import TailProblem, silicone
+from fishtail_twin.fe.model import TailProblem, neutral_membrane, silicone
 from fishtail_twin.fe.reduction import joint_angles_from_points, joint_reference_x
 from fishtail_twin.fe.solve import FeSolveError, NewtonStats, solve_levels
 
@@ -60,13 +60,7 @@ class TableResult:
 
 def tail_problem(robot: RobotConfig, mesh, order: int, kind: str) -> TailProblem:
     """The tail's problem for one load case: load factor = force (N) or pressure (Pa)."""
-    s = robot.tail_structure
-    membrane = (
-        "neutral",
-        s.neutral_layer_thickness_m,
-        s.neutral_layer_youngs_modulus_pa,
-        s.neutral_layer_poisson_ratio,
-    )
+    membrane = neutral_membrane(robot)
     mats = {"silicone": silicone(robot)}
     if kind == "tip_force":
         return TailProblem(

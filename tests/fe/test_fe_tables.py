@@ -9,7 +9,11 @@ import pytest
 
 pytest.importorskip("ngsolve")
 
-from fishtail_twin.bench.fe import COARSE_MESH_M  # noqa: E402
+from fishtail_twin.bench.fe import (  # noqa: E402
+    COARSE_LEVELS,
+    COARSE_MESH_M,
+    COARSE_PRESSURE_PA,
+)
 from fishtail_twin.config import load_config, load_fe_config  # noqa: E402
 from fishtail_twin.core.calibration import calibrate, read_table  # noqa: E402
 from fishtail_twin.fe.tables import run_tables  # noqa: E402
@@ -18,10 +22,14 @@ from fishtail_twin.fe.tables import run_tables  # noqa: E402
 @pytest.fixture(scope="module")
 def coarse(tmp_path_factory):
     cfg = load_config()
-    fe = dataclasses.replace(load_fe_config(), tip_force_levels=3, pressure_levels=3)
+    fe = dataclasses.replace(
+        load_fe_config(), tip_force_levels=COARSE_LEVELS, pressure_levels=COARSE_LEVELS
+    )
     out = tmp_path_factory.mktemp("fe")
     # 3 rows to 90 kPa: below the ballooning limit (~110-125 kPa on this mesh)
-    summary, results = run_tables(cfg.robot, fe, 9.0e4, out, COARSE_MESH_M, 2, "pytest", vtu=False)
+    summary, results = run_tables(
+        cfg.robot, fe, COARSE_PRESSURE_PA, out, COARSE_MESH_M, 2, "pytest", vtu=False
+    )
     return cfg, summary, results
 
 
