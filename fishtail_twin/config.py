@@ -22,7 +22,7 @@ import dataclasses
 import math
 import os
 import typing
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -48,6 +48,9 @@ __all__ = [
     "from_params",
     "to_params",
     "write_params_file",
+    "type_name",
+    "leaf_fields",
+    "nest_dotted",
     "FeConfig",
     "FE_CONFIG_FILE",
     "load_fe_config",
@@ -152,7 +155,12 @@ class RobotConfig:
     tail_thickness_tip_m: float = _f("m", ">0", "tail thickness (y) at the last joint's end")
     fin_chord_m: float = _f("m", ">0", "caudal fin chord (x), rigid on the last bar")
     fin_span_m: float = _f("m", ">0", "caudal fin span (z) at its trailing edge")
-    fin_thickness_m: float = _f("m", ">0", "caudal fin thickness (y)")
+    fin_thickness_m: float = _f(
+        "m", ">0", "caudal fin thickness (y); the panel method models the fin as a sheet"
+    )
+    fin_root_fairing_length_m: float = _f(
+        "m", ">0", "length over which the tail's tip section closes into the fin (< fin chord)"
+    )
     silicone_density_kg_m3: float = _f("kg/m^3", ">0")
     silicone_youngs_modulus_pa: float = _f("Pa", ">0")
     water_density_kg_m3: float = _f("kg/m^3", ">0")
@@ -170,6 +178,12 @@ class RobotConfig:
             self.tail_thickness_tip_m <= self.tail_thickness_root_m,
             "tail_thickness_tip_m",
             "expected the tail to taper (tip thickness <= root thickness)",
+        )
+        _require(
+            self.fin_root_fairing_length_m < self.fin_chord_m,
+            "fin_root_fairing_length_m",
+            f"expected less than fin_chord_m = {self.fin_chord_m} m (the fairing is the "
+            f"fin's root), got {self.fin_root_fairing_length_m}",
         )
 
     @property
@@ -241,6 +255,11 @@ class ChainConfig:
 
     def __post_init__(self) -> None:
         _validate_fields(self)
+        _require(
+            self.dt_s >= 1e-9,
+            "dt_s",
+            f"expected a step of at least 1 ns (sim time is integer ns), got {self.dt_s!r}",
+        )
         for key in ("stiffness_nm_per_rad", "damping_nms_per_rad"):
             n = len(getattr(self, key))
             _require(n == self.n_joints, key, f"expected {self.n_joints} values, got {n}")
@@ -274,11 +293,14 @@ class HydroConfig:
     )
     free_stream_speed_m_s: float = _f("m/s", ">=0", "towing speed U; 0 = tethered, still water")
     body_panels_axial: int = _f("1", ">=1", "fore-body panels along x")
-    body_panels_around: int = _f("1", ">=1", "panels around each cross-section (body, tail)")
     tail_panels_per_link: int = _f("1", ">=1", "tail panels along each bar")
-    fin_panels_chordwise: int = _f("1", ">=1")
+    fin_root_panels: int = _f("1", ">=1", "panels along the fin's root fairing (closed body)")
+    fin_panels_chordwise: int = _f("1", ">=1", "lattice rings along the fin's chord")
     fin_panels_spanwise: int = _f(
-        "1", ">=1", "per fin side; must be body_panels_around / 2 (one lofted surface)"
+        "1",
+        ">=1",
+        "lattice rings across the fin's span; every body section then has "
+        "2 x fin_panels_spanwise + 4 panels around (the fin joins the body's rings)",
     )
     far_field_ratio: float = _f("1", ">0", "point approximations beyond this x panel size")
     free_wake: bool = _f("", None, "wake vertices convect with the local velocity")
@@ -292,7 +314,28 @@ class HydroConfig:
     wake_body_smoothing_m: float = _f(
         "m", ">=0", "min. layer over which an old wake panel's potential jump is smoothed"
     )
+    shed_fraction: float = _f(
+        "1",
+        "0..1",
+        "age of the newest wake line in steps (older ones at their midpoint ages); "
+        "0.24529 cancels the sqrt(dt) and dt near-wake errors (docs/shed_vortex_placement.md)",
+    )
     threads: int = _f("1", ">=1", "numba and BLAS threads of the panel solver")
+
+    def __post_init__(self) -> None:
+        # Every rule the mesh builder and the solver apply (core/hydro/fish_geometry.py,
+        # solver.py), so that `fishtail-twin config` refuses what they would.
+        _validate_fields(self)
+        _require(
+            self.shed_fraction > 0,
+            "shed_fraction",
+            f"expected a fraction of a step in (0, 1], got {self.shed_fraction}",
+        )
+        _require(
+            self.wake_fade_rows < self.wake_max_rows,
+            "wake_fade_rows",
+            f"expected fewer than wake_max_rows = {self.wake_max_rows}, got {self.wake_fade_rows}",
+        )
 
 
 @dataclass(frozen=True)
@@ -326,9 +369,19 @@ class TopicsConfig:
     hydro_link_wrench: TopicSpec = _f("", None, "name is a prefix; link i is '<name>/link_i'")
     hydro_markers: TopicSpec = _f("")
     markers_rate_hz: float = _f("Hz", ">0", "publication rate of the panel/wake markers")
+    markers_reference_speed_m_s: float = _f(
+        "m/s",
+        ">0",
+        "U_ref of the markers' pressure coefficient Cp = (p - p_inf) / (rho U_ref^2 / 2)",
+    )
+    markers_cp_limit: float = _f("1", ">0", "|Cp| at which the panel colours saturate")
+    markers_mu_limit_m2_s: float = _f("m^2/s", ">0", "|mu| at which the wake colours saturate")
     joint_accelerations: TopicSpec = _f("", None, "lockstep extra: qdd (stamped array)")
     hydro_added_mass: TopicSpec = _f("", None, "lockstep extra: M_a (stamped array)")
     run_until: TopicSpec = _f("", None, "lockstep control: advance sim time to this (s)")
+
+    def __post_init__(self) -> None:
+        _validate_fields(self)
 
 
 RECORDER_COMPRESSIONS = ("zstd", "lz4", "none")
@@ -440,11 +493,18 @@ class TwinConfig:
 
 
 def default_config_dir() -> Path:
-    """``$FISHTAIL_CONFIG`` if set, else the repository's ``msgs_config/``."""
+    """``$FISHTAIL_CONFIG`` if set, else the default params files shipped with the package.
+
+    They are the repository's ``msgs_config/``; an installed wheel has them as package data
+    in ``fishtail_twin/msgs_config/`` (see setup.py), a source checkout or editable install
+    reads them in place. Either way there is one copy.
+    """
     env = os.environ.get("FISHTAIL_CONFIG")
     if env:
         return Path(env)
-    return Path(__file__).resolve().parent.parent / "msgs_config"
+    here = Path(__file__).resolve().parent
+    shipped = here / "msgs_config"
+    return shipped if shipped.is_dir() else here.parent / "msgs_config"
 
 
 def load_config(config_dir: str | os.PathLike | None = None) -> TwinConfig:
@@ -499,10 +559,11 @@ def load_section(path: str | os.PathLike, cls: type[T]) -> T:
         raise exc.in_file(str(path)) from None
 
 
-def _type_name(tp: Any) -> str:
+def type_name(tp: Any) -> str:
+    """How an error message names the type of a config field (``a number``, ...)."""
     origin = typing.get_origin(tp)
     if origin is tuple:
-        return f"a list of {_type_name(typing.get_args(tp)[0])}"
+        return f"a list of {type_name(typing.get_args(tp)[0])}"
     return {float: "a number", int: "an integer", str: "a string", bool: "true/false"}.get(
         tp, getattr(tp, "__name__", str(tp))
     )
@@ -511,7 +572,7 @@ def _type_name(tp: Any) -> str:
 def _coerce(value: Any, tp: Any, key: str) -> Any:
     """Check ``value`` against the annotation ``tp`` and convert it (lists -> tuples)."""
     origin = typing.get_origin(tp)
-    bad = ConfigError(f"expected {_type_name(tp)}, got {value!r}", key=key)
+    bad = ConfigError(f"expected {type_name(tp)}, got {value!r}", key=key)
     if origin is tuple:
         if not isinstance(value, (list, tuple)) or not value:
             raise bad
@@ -553,7 +614,7 @@ def from_params(cls: type[T], params: Mapping[str, Any], prefix: str = "") -> T:
     missing = [name for name in fields if name not in params]
     if missing:
         raise ConfigError(
-            f"missing key ({_type_name(hints[missing[0]])} expected)", key=prefix + missing[0]
+            f"missing key ({type_name(hints[missing[0]])} expected)", key=prefix + missing[0]
         )
     values = {name: _coerce(params[name], hints[name], prefix + name) for name in fields}
     try:
@@ -562,6 +623,32 @@ def from_params(cls: type[T], params: Mapping[str, Any], prefix: str = "") -> T:
         if exc.key and prefix and not exc.key.startswith(prefix):
             raise ConfigError(exc.message, file=exc.file, key=prefix + exc.key) from None
         raise
+
+
+def leaf_fields(cls: type, prefix: str = "") -> Iterator[tuple[str, Any, dataclasses.Field]]:
+    """``(dotted name, annotation, field)`` of every scalar/array field of a config
+    dataclass, nested dataclasses flattened as ROS flattens them (``pressure.depth``)."""
+    hints = typing.get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        if not f.init or f.name == "directory":
+            continue
+        tp = hints[f.name]
+        if dataclasses.is_dataclass(tp):
+            yield from leaf_fields(tp, f"{prefix}{f.name}.")
+        else:
+            yield f"{prefix}{f.name}", tp, f
+
+
+def nest_dotted(flat: Mapping[str, Any]) -> dict[str, Any]:
+    """``{"a.b": 1}`` -> ``{"a": {"b": 1}}`` (the inverse of ROS's flattening)."""
+    out: dict[str, Any] = {}
+    for name, value in flat.items():
+        *parents, leaf = name.split(".")
+        d = out
+        for p in parents:
+            d = d.setdefault(p, {})
+        d[leaf] = value
+    return out
 
 
 def to_params(obj: Any) -> dict[str, Any]:

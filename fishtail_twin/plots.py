@@ -18,8 +18,10 @@ __all__ = [
     "plot_forces_vs_time",
     "plot_mean_thrust_vs_pressure",
     "plot_wake",
+    "wake_figure",
     "plot_frequency_sweep",
     "plot_tail_motion",
+    "plot_sweep_parameter",
 ]
 
 
@@ -103,35 +105,78 @@ def plot_mean_thrust_vs_pressure(
     return _save(fig, path)
 
 
+def wake_figure(cases: Sequence[tuple[str, np.ndarray, np.ndarray, np.ndarray | None]]):
+    """Fig. 10 as a matplotlib Figure: the tail and its wake from above and from the side.
+
+    One row per case (pressure), two columns (top view x-y, side view x-z), all on the same
+    axes limits so that the cases compare at a glance, zoomed on the fin and the wake
+    (from behind the oldest wake row to about a third of the tail ahead of the trailing
+    edge; body frame, nose at +x). Every panel shares one symmetric colour scale of the wake
+    doublet strength mu (m^2/s, Katz & Plotkin's sign convention), shown by one colour bar.
+
+    Args:
+        cases: (label, body panel corners (P, 4, 3), wake panel corners (W, 4, 3), wake
+            strengths (W,) or None) per row, m (drawn in mm).
+    """
+    from matplotlib.colors import Normalize
+
+    n = len(cases)
+    mm = 1e3  # drawn in mm: short tick labels
+    bodies = [mm * np.asarray(b, dtype=float).reshape(-1, 4, 3) for _, b, _, _ in cases]
+    wakes = [mm * np.asarray(w, dtype=float).reshape(-1, 4, 3) for _, _, w, _ in cases]
+    strengths = [np.abs(np.asarray(m)) for _, _, w, m in cases if m is not None and len(w)]
+    lim = max((float(m.max()) for m in strengths if m.size), default=0.0) or 1.0
+    norm = Normalize(-lim, lim)
+    x_te = min(float(b[..., 0].min()) for b in bodies)  # the trailing edge, rearmost body point
+    x_back = min([x_te] + [float(w[..., 0].min()) for w in wakes if len(w)])
+    x_front = x_te + max(2.0 * (x_te - x_back), 0.35 * abs(x_te), 20.0)
+    pad = 0.05 * (x_front - x_back)
+    window = (x_back - pad, x_front)
+    shown = [b[np.any(b[..., 0] <= x_front, axis=1)] for b in bodies]
+    half = []
+    for j in (1, 2):  # one y (top view) and one z (side view) range for every row
+        pts = [b[..., j].ravel() for b in shown] + [w.mean(axis=1)[:, j] for w in wakes if len(w)]
+        half.append(1.1 * max(float(np.max(np.abs(np.concatenate(pts)))), 1.0))
+    fig, axes = plt.subplots(
+        n, 2, figsize=(8.0, 0.8 + 2.4 * n), squeeze=False, sharex=True, layout="constrained"
+    )
+    mappable = None
+    for row, (label, _, _, mu) in enumerate(cases):
+        for col, (j, name) in enumerate(((1, "y"), (2, "z"))):
+            ax = axes[row][col]
+            for quad in shown[row]:
+                ax.fill(quad[:, 0], quad[:, j], facecolor="0.88", edgecolor="0.55", lw=0.3)
+            wake = wakes[row]
+            if len(wake):
+                c = wake.mean(axis=1)
+                values = mu if mu is not None else np.zeros(len(wake))
+                mappable = ax.scatter(
+                    c[:, 0], c[:, j], c=values, cmap="coolwarm", norm=norm, s=10, linewidths=0
+                )
+            ax.set_xlim(*window)
+            ax.set_ylim(-half[col], half[col])
+            ax.set_aspect("equal", adjustable="box")
+            ax.grid(alpha=0.2)
+            ax.set_ylabel(f"{name} [mm]")
+            if row == 0:
+                ax.set_title("from above (x-y)" if name == "y" else "from the side (x-z)")
+            if row == n - 1:
+                ax.set_xlabel("x [mm] (body frame, nose at +x)")
+        axes[row][0].annotate(
+            label, (0.03, 0.95), xycoords="axes fraction", fontweight="bold", va="top"
+        )
+    if mappable is not None:
+        bar = fig.colorbar(mappable, ax=axes, location="right", shrink=0.85)
+        bar.set_label("wake doublet strength $\\mu$ [m$^2$/s]")
+    fig.suptitle("Fig. 10 - the wake behind the fin (one dot per wake panel)")
+    return fig
+
+
 def plot_wake(
     cases: Sequence[tuple[str, np.ndarray, np.ndarray, np.ndarray | None]], path: str | Path
 ) -> Path:
-    """Fig. 10: the body and its wake from above (x-y) and from the side (x-z).
-
-    Args:
-        cases: (label, body panel corners (P, 4, 3), wake panel corners (W, 4, 3),
-            wake strengths (W,) or None) per column.
-    """
-    fig, axes = plt.subplots(2, len(cases), figsize=(5.5 * len(cases), 6), squeeze=False)
-    for col, (label, body, wake, mu) in enumerate(cases):
-        for row, (i, j, name) in enumerate(((0, 1, "y"), (0, 2, "z"))):
-            ax = axes[row][col]
-            for quad in body:
-                ax.fill(quad[:, i], quad[:, j], facecolor="0.85", edgecolor="0.5", lw=0.2)
-            if len(wake):
-                centers = wake.mean(axis=1)
-                c = mu if mu is not None else np.zeros(len(wake))
-                lim = float(np.max(np.abs(c))) or 1.0
-                ax.scatter(
-                    centers[:, i], centers[:, j], c=c, cmap="coolwarm", vmin=-lim, vmax=lim, s=4
-                )
-            ax.set_aspect("equal")
-            ax.set_xlabel("x [m] (nose at +x)")
-            ax.set_ylabel(f"{name} [m]")
-            ax.set_title(f"{label} - {'top' if name == 'y' else 'side'} view", fontsize=9)
-            ax.grid(alpha=0.2)
-    fig.suptitle("Fig. 10 - wake (colour: wake doublet strength)")
-    return _save(fig, path)
+    """Fig. 10 (:func:`wake_figure`) as a PNG."""
+    return _save(wake_figure(cases), path)
 
 
 def plot_frequency_sweep(
@@ -172,3 +217,72 @@ def plot_tail_motion(a: dict[str, np.ndarray], path: str | Path) -> Path:
     for ax in axes:
         ax.grid(alpha=0.3)
     return _save(fig, path)
+
+
+#: (row key, scale, axis label) of the four panels of :func:`plot_sweep_parameter`.
+_SWEEP_PANELS = (
+    ("mean_thrust_N", 1e3, "mean thrust [mN]"),
+    ("tip_amplitude_m", 1e3, "tip amplitude [mm]"),
+    ("mean_power_W", 1e3, "mean power to the water [mW]"),
+    ("thrust_per_power_N_per_W", 1.0, "thrust / power to the water [N/W]"),
+)
+
+
+def plot_sweep_parameter(
+    rows: Sequence[dict], name: str, others: Sequence[str], path: str | Path
+) -> Path:
+    """A sweep's summary against one swept parameter: thrust, tip amplitude, power, T/P.
+
+    Args:
+        rows: the sweep's table rows (``status``, the swept columns and the outputs).
+        name: the swept column on the x axis (numbers, or categories such as model names).
+        others: the other swept columns; each combination of their values is one line
+            (up to 6, named in the legend below; beyond, thin grey lines and their median).
+    """
+    xs = list(dict.fromkeys(r[name] for r in rows))
+    numeric = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in xs)
+    xs = sorted(xs) if numeric else xs
+    pos = {v: (v if numeric else i) for i, v in enumerate(xs)}
+    groups: dict[tuple, dict] = {}
+    for r in rows:
+        groups.setdefault(tuple(r[o] for o in others), {})[r[name]] = r
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
+    cmap = plt.get_cmap("viridis")
+    many = len(groups) > 6
+    x = np.array([pos[v] for v in xs], dtype=float)
+    for ax, (key, scale, label) in zip(axes.flat, _SWEEP_PANELS, strict=True):
+        curves = []
+        for g, (combo, by_x) in enumerate(groups.items()):
+            y = np.array([_value(by_x.get(v), key) * scale for v in xs])
+            curves.append(y)
+            c = "0.75" if many else cmap(0.15 + 0.7 * g / max(len(groups) - 1, 1))
+            text = ", ".join(f"{o} = {_short(v)}" for o, v in zip(others, combo, strict=True))
+            ax.plot(x, y, "o-", color=c, lw=0.8 if many else 1.4, ms=3, label=text or None)
+        if many:
+            med = np.nanmedian(np.array(curves), axis=0)
+            each = f"median over the {len(groups)} combinations of {', '.join(others)} (grey)"
+            ax.plot(x, med, "o-", color="k", lw=2, ms=4, label=each)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    for ax in axes[1]:
+        ax.set_xlabel(name)
+        if not numeric:
+            ax.set_xticks(x, [str(v) for v in xs])
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    if many:  # the grey lines, one entry for all of them
+        handles, labels = handles[-1:], labels[-1:]
+    if handles:
+        fig.legend(handles, labels, loc="lower center", ncol=min(3, len(handles)), fontsize=8)
+    fig.suptitle(f"sweep over {name}")
+    fig.tight_layout(rect=(0, 0.04 + 0.03 * ((len(handles) + 2) // 3), 1, 1))
+    return _save(fig, path)
+
+
+def _value(row: dict | None, key: str) -> float:
+    if row is None or row.get("status") != "ok" or row.get(key) is None:
+        return float("nan")
+    return float(row[key])
+
+
+def _short(v: object) -> str:
+    return f"{v:g}" if isinstance(v, float) else str(v)

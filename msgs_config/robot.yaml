@@ -13,6 +13,9 @@
     fin_chord_m: 0.05
     fin_span_m: 0.07
     fin_thickness_m: 0.002
+    # the thick tail's tip section fairs into the (zero-thickness) fin sheet over this
+    # length, part of fin_chord_m (a modelling choice: the real junction is a step)
+    fin_root_fairing_length_m: 0.015
     silicone_density_kg_m3: 1100.0
     # RTV 25 (Shore 25A): Gent's relation E = 0.0981 (56 + 7.62336 S) / (0.137505 (254 - 2.54 S))
     # MPa (A. N. Gent, Trans. Inst. Rubber Ind. 34 (1958) 46) gives 0.92 MPa at S = 25.

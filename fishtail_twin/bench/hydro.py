@@ -67,17 +67,20 @@ def _fish(robot, hydro, chain, steps_per_cycle=50, freq=1.0, density="default"):
         t = k / (steps_per_cycle * freq)
         ph = w * t - lag
         q, qd, qdd = amp * np.sin(ph), amp * w * np.cos(ph), -amp * w * w * np.sin(ph)
-        t0 = time.perf_counter()
-        loads = water.step(chain.kinematics(ChainState(t, q, qd, qdd, qdd, np.zeros(4))))
+        kin = chain.kinematics(ChainState(t, q, qd, qdd, qdd, np.zeros(4)))
+        t0, c0 = time.perf_counter(), time.thread_time()
+        loads = water.step(kin)
+        step.cpu.append(time.thread_time() - c0)  # this thread's CPU time: robust to load
         return time.perf_counter() - t0, loads
 
+    step.cpu = []
     return water, step
 
 
 def _wing_step_ms(
     n_chord: int, n_span: int, rows: int = 20, repeats: int = 15
 ) -> tuple[int, float]:
-    from fishtail_twin.core.hydro.geometry import rectangular_wing
+    from fishtail_twin.core.hydro.shapes import rectangular_wing
     from fishtail_twin.core.hydro.solver import PanelSolver, StepInput
 
     mesh = rectangular_wing(1.0, 6.0, n_chord, n_span)
@@ -100,11 +103,12 @@ def _fit(x, y) -> float:
 
 def _numpy_ratio() -> list[str]:
     from fishtail_twin.core.hydro import _kernels as K
-    from fishtail_twin.core.hydro.geometry import rectangular_wing
+    from fishtail_twin.core.hydro import _velocity_kernels as VK
     from fishtail_twin.core.hydro.reference import (
         influence_matrices_numpy,
         segment_velocity_numpy,
     )
+    from fishtail_twin.core.hydro.shapes import rectangular_wing
 
     mesh = rectangular_wing(1.0, 6.0, 10, 20)
     c = mesh.corners()
@@ -130,7 +134,7 @@ def _numpy_ratio() -> list[str]:
     gam, core = rng.normal(size=800), np.full(800, 0.01)
     p = rng.normal(size=(400, 3))
     v = np.empty_like(p)
-    t_nb2 = best(lambda: K.segment_velocity(ends, gam, core, p, 1e30, v))
+    t_nb2 = best(lambda: VK.segment_velocity(ends, gam, core, p, 1e30, v))
     t_np2 = best(lambda: segment_velocity_numpy(ends, gam, core, p), reps=2)
     return [
         f"| influence matrices (source + doublet), N = {n} | {1e3 * t_nb:.2f} | "
@@ -215,8 +219,8 @@ def run(quick: bool = False) -> str:
         f"{water.n_panels} panels, wake_max_rows = {cfg.hydro.wake_max_rows}, free wake):",
         "",
         "| threads | ms/step, cycle 3: median (min) | cycle 20: median (min) | ratio of medians "
-        "(of minima) | target |",
-        "|---|---|---|---|---|",
+        "(of minima) | CPU ms/step of this thread, median (min) | target |",
+        "|---|---|---|---|---|---|",
     ]
     cycles = 8 if quick else 20
     for nthreads in sorted({1, min(2, numba.config.NUMBA_NUM_THREADS)}):
@@ -226,9 +230,11 @@ def run(quick: bool = False) -> str:
         a, b = np.array(times[100:150]), np.array(times[(cycles - 1) * 50 :])
         c3, cl = 1e3 * float(np.median(a)), 1e3 * float(np.median(b))
         m3, ml = 1e3 * float(a.min()), 1e3 * float(b.min())
+        cpu = 1e3 * np.array(step.cpu[100:])
+        cpu_note = f"{np.median(cpu):.1f} ({cpu.min():.1f})" if nthreads == 1 else "-"
         lines.append(
             f"| {nthreads} | {c3:.1f} ({m3:.1f}) | {cl:.1f} ({ml:.1f}), cycle {cycles} | "
-            f"{cl / c3:.2f} ({ml / m3:.2f}) | <= 10 ms, ratio <= 1.2 |"
+            f"{cl / c3:.2f} ({ml / m3:.2f}) | {cpu_note} | <= 10 ms, ratio <= 1.2 |"
         )
     _fish(cfg.robot, cfg.hydro, chain)  # back to the configured threads
 
@@ -263,34 +269,33 @@ def run(quick: bool = False) -> str:
             f"| {rows} | {thrust:.4f} | {side:.4f} | thrust {100 * (thrust / ref[0] - 1):+.1f} %, "
             f"side {100 * (side / ref[1] - 1):+.1f} % |"
         )
-    # ---- mesh convergence
+    # ---- the cost of accuracy: finer meshes
+    from fishtail_twin.core.studies import scale_mesh
+
     lines += [
         "",
-        "**Mesh convergence** (default vs fine fish, cycle 2, wake_max_rows as configured):",
+        "**The cost of accuracy** (mesh scale: every panel count of hydro.yaml times s; "
+        "cycle 2; the convergence of the loads is in docs/mesh_convergence_notes.md):",
         "",
-        "| mesh | panels | mean thrust, N | side-force amplitude, N | ms/step |",
-        "|---|---|---|---|---|",
+        "| mesh scale | panels | mean thrust, N | side-force amplitude, N | ms/step | "
+        "CPU ms/step | vs scale 1 (CPU) |",
+        "|---|---|---|---|---|---|---|",
     ]
-    conv = {}
-    for density in ("default", "fine"):
-        water, step = _fish(cfg.robot, cfg.hydro, chain, density=density)
+    base = None
+    for scale in (1.0, 1.5) if quick else (1.0, 1.5, 2.0):
+        cfg_s = scale_mesh(cfg, scale)
+        water, step = _fish(cfg_s.robot, cfg_s.hydro, chain)
         out = [step(k) for k in range(2 * 50 + 1)]
         last = [ld for _, ld in out[51:]]
-        conv[density] = (
-            float(np.mean([ld.force[0] for ld in last])),
-            float(np.ptp([ld.force[1] for ld in last]) / 2),
-        )
+        thrust = float(np.mean([ld.force[0] for ld in last]))
+        side = float(np.ptp([ld.force[1] for ld in last]) / 2)
         ms = 1e3 * float(np.median([t for t, _ in out[51:]]))
+        cpu = 1e3 * float(np.median(step.cpu[51:]))
+        base = base or cpu
         lines.append(
-            f"| {density} | {water.n_panels} | {conv[density][0]:.4f} | {conv[density][1]:.4f} "
-            f"| {ms:.1f} |"
+            f"| {scale:g} | {water.n_panels} | {thrust:.4f} | {side:.4f} | {ms:.1f} | {cpu:.1f} "
+            f"| {cpu / base:.2f}x |"
         )
-    d, f = conv["default"], conv["fine"]
-    lines += [
-        "",
-        f"Default vs fine: thrust {100 * (d[0] / f[0] - 1):+.1f} %, side-force amplitude "
-        f"{100 * (d[1] / f[1] - 1):+.1f} %.",
-    ]
     # ---- numba vs numpy
     lines += [
         "",

@@ -19,16 +19,17 @@ def add_config_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def positive(kind):
-    """An argparse type: a finite ``kind`` (int or float) value > 0."""
+def positive(kind, least: float = 0.0):
+    """An argparse type: a finite ``kind`` (int or float) value > ``least`` (default 0)."""
 
     def parse(text: str):
         try:
             value = kind(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-        if not (value > 0 and math.isfinite(value)):
-            raise argparse.ArgumentTypeError(f"expected a value > 0, got {text!r}")
+        if not (value > least and math.isfinite(value)):
+            what = f"> {least:g}" if least else "> 0"
+            raise argparse.ArgumentTypeError(f"expected a value {what}, got {text!r}")
         return value
 
     return parse

@@ -46,7 +46,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     st.add_argument("--sizes", default="0.015,0.008,0.006", help="maxh list, m")
     st.add_argument("--pressure", type=positive(float), default=9e4, help="Pa (below the limit)")
     st.add_argument("--pressure-steps", type=positive(int), default=4)
-    st.add_argument("--out", default="docs/fe_mesh_study.md", metavar="FILE.md")
+    st.add_argument(
+        "--out", default="out/fe_mesh_study.md", metavar="FILE.md", help="(out/fe_mesh_study.md)"
+    )
     st.add_argument("--threads", type=positive(int), help="TaskManager threads (fe.yaml)")
     m = sub.add_parser("modes", help="bending frequencies in air, linearized at rest")
     add_config_argument(m)

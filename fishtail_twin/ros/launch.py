@@ -23,7 +23,6 @@ from __future__ import annotations
 import math
 import os
 import sys
-import tempfile
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
@@ -33,6 +32,7 @@ from typing import Any
 from fishtail_twin.config import TwinConfig, load_config
 from fishtail_twin.errors import InputError, SimulationError
 from fishtail_twin.ros.env import ros_environment
+from fishtail_twin.ros.launch_logs import LaunchLogs
 from fishtail_twin.ros.processes import NodeProcesses, NodeStatus, SignalLatch, log_tail
 from fishtail_twin.ros.registry import TWIN_NODES, params_files
 
@@ -46,6 +46,10 @@ __all__ = [
 ]
 
 _MODES = ("lockstep", "realtime")
+
+#: Least time the recorder gets to drain and finish its bag at a stop, s (its drain takes
+#: at most 0.5 s; start-up imports make a loaded machine slower).
+RECORDER_GRACE_S = 3.0
 
 
 @dataclass
@@ -71,10 +75,21 @@ class LaunchResult:
     #: spent in messaging (lockstep only). None until the nodes have reported (after stop).
     physics_s_per_step: float | None = None
     messaging_share: float | None = None
+    #: pressure commands the pump received / clamped to the rated range / rejected
+    #: (non-finite), from its end-of-run report; None until it has reported (after stop).
+    pump_commands: dict[str, int] | None = None
+    #: ``--record``: ``{"path", "messages", "topics", "expected_messages"}`` read back from
+    #: the bag after the stop (expected: what a complete run of ``steps`` steps publishes,
+    #: :mod:`fishtail_twin.ros.expected`; None if the run did not complete).
+    recording: dict[str, Any] | None = None
+    #: where the node logs are.
+    log_dir: str = ""
     message: str = ""
     nodes: dict[str, NodeStatus] = field(default_factory=dict)
     #: raw CDR payloads per collected topic name (``collect=``), in arrival order.
     messages: dict[str, list[bytes]] = field(default_factory=dict)
+    #: ``ws://host:port`` of the Foxglove bridge (``foxglove=True``), once it listens.
+    foxglove_url: str | None = None
 
     def to_json(self) -> dict[str, Any]:
         """JSON-ready dict (without the collected payloads)."""
@@ -134,15 +149,20 @@ class TwinLaunch:
         mode: ``lockstep`` or ``realtime``.
         composed: run the three nodes in this process on one executor.
         record: bag path; starts ``fishtail-twin node recorder`` with ``-o PATH -a``.
+        foxglove: start the Foxglove bridge (``fishtail-twin node foxglove``) too; its
+            URL is ``result.foxglove_url`` once the graph is up.
+        foxglove_host, foxglove_port: its interface and port (default: ``foxglove.yaml``;
+            port 0: any free port).
         domain_id: ROS_DOMAIN_ID for every process (default: the environment's).
         node_args: extra ROS arguments per node name, e.g. ``{"pump": ["-p", "x:=1.0"]}``.
         collect: topic names whose raw payloads are kept in ``result.messages``.
-        log_dir: where the node logs go (default: a new temp dir).
+        log_dir: where the node logs go (default: a new directory under ROS_LOG_DIR or
+            ~/.ros/log; the newest 5 such are kept, see :mod:`.launch_logs`).
         startup_timeout_s: deadline for the graph to come up.
         stall_timeout_s: a run that makes no sim-time progress this long fails.
         stop_timeout_s: time a node gets to exit on SIGINT before SIGKILL after another
-            node died; the twin's nodes, then the recorder, so at most twice this (keeps
-            the failure exit within 2 s).
+            node died; then the recorder gets at least ``RECORDER_GRACE_S`` to finish its
+            bag (the failure exit stays within about 4 s, usually 1-2 s).
         shutdown_timeout_s: the same for a normal stop (end of run, Ctrl-C).
         echo: print a dead node's last log lines on stderr.
     """
@@ -154,6 +174,9 @@ class TwinLaunch:
         mode: str = "lockstep",
         composed: bool = False,
         record: str | os.PathLike | None = None,
+        foxglove: bool = False,
+        foxglove_host: str | None = None,
+        foxglove_port: int | None = None,
         domain_id: int | None = None,
         node_args: dict[str, Sequence[str]] | None = None,
         collect: Sequence[str] = (),
@@ -172,17 +195,18 @@ class TwinLaunch:
         self.mode = mode
         self.composed = composed
         self.record = record
+        self.foxglove = foxglove
+        self.foxglove_params = [
+            f"{k}:={v}"
+            for k, v in (("host", foxglove_host), ("port", foxglove_port))
+            if v is not None
+        ]
         self.domain_id = domain_id
         self.node_args = {k: list(v) for k, v in (node_args or {}).items()}
         self.collect = list(collect)
-        base = os.environ.get("ROS_LOG_DIR") or None
-        if base is not None and log_dir is None:
-            try:
-                Path(base).mkdir(parents=True, exist_ok=True)  # as ROS itself creates it
-            except OSError as exc:
-                raise InputError(f"ROS_LOG_DIR={base}: cannot create it ({exc.strerror})") from None
-        self.log_dir = Path(log_dir or tempfile.mkdtemp(prefix="fishtail_launch_", dir=base))
-        self.log_dir.mkdir(parents=True, exist_ok=True)
+        # Under ROS_LOG_DIR (else ~/.ros/log), the newest 5 launches kept (launch_logs.py).
+        self._logs = LaunchLogs(log_dir)
+        self.log_dir = self._logs.path
         self.startup_timeout_s = startup_timeout_s
         self.stall_timeout_s = stall_timeout_s
         self.stop_timeout_s = stop_timeout_s
@@ -191,7 +215,9 @@ class TwinLaunch:
         self.env = ros_environment(domain_id)
         self.env["ROS_LOG_DIR"] = str(self.log_dir)
         self._procs = NodeProcesses()
-        self.result = LaunchResult(mode=mode, composed=composed, nodes=self._procs.status)
+        self.result = LaunchResult(
+            mode=mode, composed=composed, nodes=self._procs.status, log_dir=str(self.log_dir)
+        )
         self._ctx = None
         self._executor = None
         self._node = None
@@ -257,6 +283,9 @@ class TwinLaunch:
                 self._spawn(name, self._node_extra(name))
             if self.record is not None:
                 self._spawn("recorder", ["-o", str(self.record), "-a"])
+            if self.foxglove:
+                params = [a for p in self.foxglove_params for a in ("-p", p)]
+                self._spawn("foxglove", [*params, *self.node_args.get("foxglove", [])])
             self._ctx = Context()
             rclpy.init(
                 args=self._composed_args() if self.composed else None,
@@ -269,6 +298,7 @@ class TwinLaunch:
                 self._start_composed()
             self._make_launcher_node()
             self._wait_for_graph(t0 + self.startup_timeout_s)
+            self._procs.note_shm()
         except BaseException:
             self.stop()
             raise
@@ -365,6 +395,7 @@ class TwinLaunch:
         t = self.cfg.topics
         ns = t.namespace
         wanted_nodes = set(TWIN_NODES) | ({"recorder"} if self.record is not None else set())
+        wanted_nodes |= {"foxglove"} if self.foxglove else set()
         handshake = [
             t.pressure,
             t.clock,
@@ -399,6 +430,8 @@ class TwinLaunch:
             bad += [s.topic_name for s in self._subs if s.get_publisher_count() < 1]
             if self.record is not None:
                 bad += [f"{name} (recorder)" for name in self._unrecorded()]
+            if self.foxglove and not self._foxglove_listening():
+                bad.append("the Foxglove bridge's server")
             if not bad:
                 return
             missing = f"topics {bad}"
@@ -411,6 +444,18 @@ class TwinLaunch:
         raise SimulationError(
             f"the twin's graph was not up after {self.startup_timeout_s:g} s: missing {missing}"
         )
+
+    def _foxglove_listening(self) -> bool:
+        """Whether the bridge printed its URL (``[foxglove] listening on ws://...``)."""
+        import re
+
+        if self.result.foxglove_url is None:
+            log = self.result.nodes["foxglove"].log
+            for line in log_tail(log, 50):
+                m = re.search(r"\[foxglove\] listening on (ws://\S+)", line)
+                if m:
+                    self.result.foxglove_url = m.group(1)
+        return self.result.foxglove_url is not None
 
     def _unrecorded(self) -> list[str]:
         """The twin's published topics that the recorder node does not subscribe to yet.
@@ -629,18 +674,44 @@ class TwinLaunch:
         if found is not None:
             st.physics_calls, st.physics_first_s, st.physics_rest_s = found
 
+    def _commands_from(self, text: str) -> None:
+        from fishtail_twin.ros.command_report import parse_line
+
+        found = parse_line(text)
+        if found is not None:
+            self.result.pump_commands = found.to_json()
+
     def stop(self, timeout_s: float | None = None) -> LaunchResult:
         """Stop every node (SIGINT, then SIGKILL after ``timeout_s``, default
         ``shutdown_timeout_s``), shut rclpy down; idempotent."""
         grace = self.shutdown_timeout_s if timeout_s is None else timeout_s
-        self._procs.stop(grace, last=("recorder",))
-        for st in self.result.nodes.values():
+        if self._inproc and self._ctx is not None and self._ctx.ok():
+            from fishtail_twin.ros.spin import flush_publishers
+
+            for node in self._inproc.values():  # as each node process does at its stop
+                flush_publishers(node)
+        # The recorder always gets the time to drain and finish its bag (a SIGKILL would
+        # leave it unindexed), even when a dead node makes the others' stop hurried.
+        last_grace = max(grace, RECORDER_GRACE_S)
+        self._procs.stop(grace, last=("recorder", "foxglove"), last_grace_s=last_grace)
+        if "recorder" in self._procs.procs and self.result.recording is None:
+            from fishtail_twin.ros.expected import recording_summary
+
+            complete = self.result.ok and not self.result.interrupted
+            steps = self.result.steps if complete else None
+            self.result.recording = recording_summary(self.record, self.cfg, steps)
+        for name, st in self.result.nodes.items():
             if st.log and st.physics_calls is None:
-                self._physics_from(st, "".join(log_tail(st.log, 50)))
+                tail = "".join(log_tail(st.log, 50))
+                self._physics_from(st, tail)
+                if name == "pump":
+                    self._commands_from(tail)
         for name, node in self._inproc.items():
             timer = getattr(node, "timer", None)
             if timer is not None and timer.times:
                 self._physics_from(self.result.nodes[name], timer.line())
+            if name == "pump":
+                self._commands_from(node.commands.line())
             node.destroy_node()
             self.result.nodes[name].status = "stopped"
         self._inproc = {}
@@ -652,8 +723,17 @@ class TwinLaunch:
             import rclpy
 
             rclpy.try_shutdown(context=self._ctx)
+            if self._executor is not None:
+                self._executor.shutdown(timeout_sec=0)
+                self._executor = None
+            # Destroy the participant now, not whenever the context is garbage-collected:
+            # it maps the other processes' shared memory.
+            self._ctx.destroy()
             self._ctx = None
+        if self._procs.any_killed():
+            self._procs.remove_shm_of_killed()  # again, now this process's participant is gone
         self._latch.__exit__()
+        self._logs.release()
         return self.result
 
 

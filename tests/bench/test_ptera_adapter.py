@@ -40,13 +40,15 @@ def test_heave_rate_is_the_derivative_of_heave():
 
 
 def test_our_lattice_counts_match_the_ptera_lattice():
+    mesh = our_mesh(matched_case())  # the lattice: the same ring counts as Ptera's
+    assert mesh.thin.all() and mesh.n_panels == 6 * 18 and mesh.n_te == 18
     for section in ("plate", "naca0012"):
         case = matched_case(section=section)
         mesh = our_mesh(case)
         # one wake strip per spanwise lattice column, as Ptera's 18 spanwise rings
         assert mesh.n_te == case.n_span
         # n_chord panels on each side x n_span, plus two tip caps of 2 n_chord panels each
-        # (geometry.rectangular_wing closes each tip with one ring of the section)
+        # (shapes.rectangular_wing closes each tip with one ring of the section)
         assert mesh.n_panels == 2 * case.n_chord * case.n_span + 2 * (2 * case.n_chord)
         chord = np.ptp(mesh.vertices[:, 0])
         span = np.ptp(mesh.vertices[:, 2])

@@ -66,3 +66,18 @@ def test_validate_uniaxial_json(capsys):
     records = json.loads(capsys.readouterr().out)
     assert {r["case"] for r in records} == {"uniaxial"}
     assert all(set(r) >= {"case", "params", "computed", "reference", "rel_error"} for r in records)
+
+
+@pytest.mark.parametrize(
+    ("file", "key", "value", "words"),
+    [
+        ("fe.yaml", "element_order", 1, "fe.yaml"),
+        ("robot.yaml", "tail_structure.silicone_poisson_ratio", 0.5, "robot.yaml"),
+    ],
+)
+def test_config_command_checks_the_fe_settings(cfg_dir, capsys, file, key, value, words):
+    """`fishtail-twin config` checks fe.yaml and robot.yaml's tail_structure too."""
+    _edit(cfg_dir / file, key, value)
+    code = main(["config", "--config", str(cfg_dir)])
+    err = capsys.readouterr().err
+    assert code == 2 and words in err and "Traceback" not in err

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from fishtail_twin.core.hydro import _kernels as K
+from fishtail_twin.core.hydro import _velocity_kernels as VK
 from fishtail_twin.core.hydro.reference import (
     influence_matrices_numpy,
     panel_potentials_quadrature,
@@ -79,7 +80,7 @@ def test_doublet_limits_on_the_panel():
 
 def test_closed_body_doublet_sum_is_one():
     """Gauss: a closed unit-doublet surface has potential 1 inside (sum of D_ij = 1)."""
-    from fishtail_twin.core.hydro.geometry import sphere
+    from fishtail_twin.core.hydro.shapes import sphere
 
     m = sphere(1.0, 8)
     c = m.corners()
@@ -99,8 +100,8 @@ def test_velocities_are_potential_gradients():
     one = np.ones(1)
     vs = np.empty_like(POINTS)
     vd = np.empty_like(POINTS)
-    K.source_velocity(corners, pd, one, 0.0, POINTS, 1e9, vs)
-    K.doublet_velocity(corners, pd, one, np.zeros(1), POINTS, 1e9, vd)
+    VK.source_velocity(corners, pd, one, 0.0, POINTS, 1e9, vs)
+    VK.doublet_velocity(corners, pd, one, np.zeros(1), POINTS, 1e9, vd)
     h = 1e-6
     for i, p in enumerate(POINTS):
         pts = np.array([p + h * e for e in np.eye(3)] + [p - h * e for e in np.eye(3)])
@@ -132,7 +133,7 @@ def test_far_field_approximations_converge():
 
 
 def test_numba_matches_numpy_reference_matrices():
-    from fishtail_twin.core.hydro.geometry import rectangular_wing
+    from fishtail_twin.core.hydro.shapes import rectangular_wing
 
     m = rectangular_wing(1.0, 3.0, 5, 6)
     c = m.corners()
@@ -148,7 +149,7 @@ def test_numba_matches_numpy_reference_matrices():
 
 def test_rigid_groups_keep_blocks():
     """Entries within one rigid group are left untouched (the caller keeps them)."""
-    from fishtail_twin.core.hydro.geometry import sphere
+    from fishtail_twin.core.hydro.shapes import sphere
 
     m = sphere(1.0, 4)
     c = m.corners()
@@ -170,10 +171,10 @@ def test_ring_equals_its_segments_and_numpy():
     mu = np.array([0.7])
     core = np.array([0.05])
     ring = np.empty_like(POINTS)
-    K.doublet_velocity(corners, pd, mu, core, POINTS, 1e9, ring)
+    VK.doublet_velocity(corners, pd, mu, core, POINTS, 1e9, ring)
     ends = np.stack([QUAD, np.roll(QUAD, -1, axis=0)], axis=1)
     seg = np.empty_like(POINTS)
-    K.segment_velocity(ends, np.full(4, 0.7), np.full(4, 0.05), POINTS, 1e30, seg)
+    VK.segment_velocity(ends, np.full(4, 0.7), np.full(4, 0.05), POINTS, 1e30, seg)
     np.testing.assert_allclose(ring, seg, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(
         seg, segment_velocity_numpy(ends, np.full(4, 0.7), np.full(4, 0.05), POINTS), rtol=1e-12
@@ -185,9 +186,9 @@ def test_vortex_core_desingularizes():
     ends = np.array([[[0.0, 0, 0], [1.0, 0, 0]]])
     pts = np.array([[0.5, 0.0, 0.0], [0.5, 0.0, 10.0]])
     out = np.empty((2, 3))
-    K.segment_velocity(ends, np.ones(1), np.array([0.01]), pts, 1e30, out)
+    VK.segment_velocity(ends, np.ones(1), np.array([0.01]), pts, 1e30, out)
     bare = np.empty((2, 3))
-    K.segment_velocity(ends, np.ones(1), np.zeros(1), pts, 1e30, bare)
+    VK.segment_velocity(ends, np.ones(1), np.zeros(1), pts, 1e30, bare)
     assert np.all(np.isfinite(out)) and np.allclose(out[0], 0.0)
     # far away: Vatistas factor h^2/sqrt(rc^4 + h^4) = 1 - 5e-13 at h = 10, rc = 0.01
     np.testing.assert_allclose(out[1], bare[1], rtol=1e-9)
@@ -195,7 +196,7 @@ def test_vortex_core_desingularizes():
 
 def test_surface_gradient_of_a_linear_field_on_a_sphere():
     """LS tangential gradient of f = x on the unit sphere vs the exact e_x - (e_x.n) n."""
-    from fishtail_twin.core.hydro.geometry import sphere
+    from fishtail_twin.core.hydro.shapes import sphere
 
     m = sphere(1.0, 24)
     pd = _pdata(m.corners())
@@ -211,7 +212,7 @@ def test_surface_gradient_of_a_linear_field_on_a_sphere():
 
 def test_doublet_potential_sum_and_smoothing():
     """doublet_potential = mu-weighted D-matrix row sums; a core smooths the jump."""
-    from fishtail_twin.core.hydro.geometry import rectangular_wing
+    from fishtail_twin.core.hydro.shapes import rectangular_wing
 
     m = rectangular_wing(1.0, 2.0, 4, 4)
     c = m.corners()
@@ -244,7 +245,7 @@ def test_segment_far_field():
     for dist in (0.51, 1.0):
         p = (np.array([0.05, 0.01, 0.0]) + dist * direction)[None]
         exact, approx = np.empty((1, 3)), np.empty((1, 3))
-        K.segment_velocity(ends, np.ones(1), np.zeros(1), p, 1e30, exact)
-        K.segment_velocity(ends, np.ones(1), np.zeros(1), p, 5.0, approx)
+        VK.segment_velocity(ends, np.ones(1), np.zeros(1), p, 1e30, exact)
+        VK.segment_velocity(ends, np.ones(1), np.zeros(1), p, 5.0, approx)
         assert not np.array_equal(exact, approx)  # the approximation was used
         np.testing.assert_allclose(approx, exact, rtol=1e-2)

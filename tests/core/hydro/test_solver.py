@@ -7,10 +7,13 @@ import dataclasses
 import numpy as np
 import pytest
 
+from fishtail_twin.core.harmonics import first_harmonic
 from fishtail_twin.core.hydro import _kernels as K
-from fishtail_twin.core.hydro import geometry as G
+from fishtail_twin.core.hydro import shapes as S
 from fishtail_twin.core.hydro import validation as V
-from fishtail_twin.core.hydro.solver import PanelSolver, StepInput, wake_corners
+from fishtail_twin.core.hydro.lattice import lattice_wing
+from fishtail_twin.core.hydro.solver import PanelSolver, StepInput
+from fishtail_twin.core.hydro.wake import wake_corners
 from fishtail_twin.errors import HydroError
 
 
@@ -49,7 +52,7 @@ def test_wing_lift_slope_vs_helmbold(aspect):
 
 def test_unsteady_added_mass_matches_matrix():
     """Oscillating sphere, time stepped: F = -M a with M from the added-mass matrix."""
-    m = G.sphere(1.0, 12)
+    m = S.sphere(1.0, 12)
     s = PanelSolver(m, rho=1.0, rigid_groups=np.zeros(m.n_panels, dtype=np.int64))
     w, amp, n = 2.0, 0.01, 40
     dt = 2 * np.pi / w / n
@@ -72,11 +75,16 @@ def test_unsteady_added_mass_matches_matrix():
     np.testing.assert_allclose(mass, res.added_mass[0, 0], rtol=0.02)
 
 
-def test_pressure_force_equals_impulse_rate():
-    """Heaving wing: Bernoulli pressure force = -d/dt of the fluid impulse
+@pytest.mark.parametrize("section", ["thick", "lattice"])
+def test_force_equals_impulse_rate(section):
+    """Heaving wing: the surface loads = -d/dt of the fluid impulse
     rho (sum_body mu n A + sum_wake mu_w n_w A_w) (Lamb §119 / Saffman, Vortex Dynamics
-    §4.2), an independent check of the unsteady pressure and the wake bookkeeping."""
-    m = G.rectangular_wing(1.0, 4.0, 6, 6)
+    §4.2), an independent check of the unsteady pressure (thick panels), of the vortex
+    force and the unsteady term (lattice), and of the wake bookkeeping."""
+    if section == "thick":
+        m = S.rectangular_wing(1.0, 4.0, 12, 6)
+    else:
+        m = lattice_wing(1.0, 4.0, 8, 8)
     s = PanelSolver(
         m,
         rho=1.0,
@@ -107,15 +115,16 @@ def test_pressure_force_equals_impulse_rate():
     t_all, fy = np.array(t_all), np.array(fy)
     f_imp = -np.gradient(np.array(imp), dt)
     sel = t_all >= t_all[-1] - 2 * np.pi / w
-    a = V._harmonic(t_all[sel], fy[sel], w)
-    b = V._harmonic(t_all[sel], f_imp[sel], w)
-    # measured: amplitudes within 3 %, phases within 3 deg
-    np.testing.assert_allclose(abs(a), abs(b), rtol=0.05)
-    assert abs(np.degrees(np.angle(a / b))) < 5.0
+    a = first_harmonic(t_all[sel], fy[sel], w)
+    b = first_harmonic(t_all[sel], f_imp[sel], w)
+    # measured, 40 steps per cycle: thick (12 per side) 0.00 % and -0.3 deg, lattice +0.9 %
+    # and +0.4 deg (+0.05 % at 160 steps); 6 per side on the thick wing gives -5.6 %
+    np.testing.assert_allclose(abs(a), abs(b), rtol=0.03)
+    assert abs(np.degrees(np.angle(a / b))) < 2.0
 
 
 def test_wake_is_truncated_and_stays_finite():
-    m = G.rectangular_wing(1.0, 3.0, 4, 4)
+    m = S.rectangular_wing(1.0, 3.0, 4, 4)
     s = PanelSolver(m, rho=1.0, free_stream=(-1.0, 0.1, 0), free_wake=True, wake_max_rows=5)
     wake = None
     for k in range(12):
@@ -126,7 +135,7 @@ def test_wake_is_truncated_and_stays_finite():
 
 
 def test_bad_inputs_raise_hydro_error():
-    m = G.sphere(1.0, 6)
+    m = S.sphere(1.0, 6)
     s = PanelSolver(m, rho=1.0, free_stream=(-1.0, 0, 0))
     good = StepInput(0.0, m.vertices, np.zeros_like(m.vertices))
     vel = np.zeros_like(m.vertices)
@@ -146,7 +155,7 @@ def test_bad_inputs_raise_hydro_error():
 
 def test_diverged_strengths_raise():
     """A finite but absurd solution (here forced by a corrupt wake) raises, never returns."""
-    m = G.rectangular_wing(1.0, 3.0, 4, 4)
+    m = S.rectangular_wing(1.0, 3.0, 4, 4)
     s = PanelSolver(m, rho=1.0, free_stream=(-1.0, 0, 0), free_wake=False)
     res = s.solve(StepInput(0.0, m.vertices, np.zeros_like(m.vertices)))
     res = s.solve(StepInput(0.1, m.vertices, np.zeros_like(m.vertices)), res.wake)
