@@ -29,7 +29,8 @@ from fishtail_twin.core.sweep import RESULT_KEYS, Axis, expand_cases, parse_set,
 from fishtail_twin.core.sweep_cache import ResultCache
 from fishtail_twin.sweep_engine import DaskEngine, warm_up_report
 
-pytestmark = pytest.mark.dask
+# Real Dask clusters (scheduler and worker processes): seconds to a minute per test.
+pytestmark = [pytest.mark.dask, pytest.mark.slow]
 
 DASK = Path(sys.executable).with_name("dask")
 GRID = [
@@ -295,7 +296,7 @@ def test_a_failing_case_is_reported_and_the_others_go_on(cluster, tmp_path):
     )
     assert ok["status"] == "ok" and bad["status"] == "failed"
     assert (
-        bad["error"].startswith("SimulationError: run too short") and bad["mean_thrust_N"] is None
+        bad["error"].startswith("SimulationError: run too short") and bad["mean_thrust_n"] is None
     )
     assert f"case 1 failed (hydro.model='standin', pump.frequency_hz=100000): {bad['error']}" in err
     saved = json.loads((tmp_path / f"{bad['case_key']}.failed.json").read_text())
@@ -317,7 +318,7 @@ def test_a_pressure_sweep_still_writes_the_papers_figures(cluster, tmp_path):
     assert rc == 0, err
     names = {Path(f).name for f in doc["files"]}
     assert {"fig8_forces_vs_time.png", "fig9_mean_thrust_vs_pressure.png"} <= names
-    assert "sweep_pump.amplitude_pa.png" in names and doc["fit"]["a_N_per_Pa2"] > 0
+    assert "sweep_pump.amplitude_pa.png" in names and doc["fit"]["a_n_per_pa2"] > 0
 
 
 def test_a_panel_method_case_on_the_cluster_matches_this_process(cluster, tmp_path):

@@ -26,31 +26,31 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from fishtail_twin.config import (
         CONFIG_FILES,
-        FE_CONFIG_FILE,
+        SECTIONS,
         load_config,
-        load_fe_config,
+        load_named_section,
         to_params,
     )
 
     cfg = load_config(args.config)
-    # fe.yaml (the FE stage's settings) is not part of the twin's config, but is checked too
-    fe_file = Path(cfg.directory) / FE_CONFIG_FILE[0]
-    fe = load_fe_config(cfg.directory) if fe_file.exists() else None
+    # the optional sections (fe.yaml, foxglove.yaml) are checked too when their file is there
+    optional = {
+        name: load_named_section(name, cfg.directory)
+        for name, spec in SECTIONS.items()
+        if not spec.in_twin and (Path(cfg.directory) / spec.file).exists()
+    }
     if args.write:
         for f in write_copy(cfg.directory, args.write):
             print(f"wrote {f}")
         return 0
     sections = {name: to_params(getattr(cfg, name)) for name in CONFIG_FILES}
-    files = {name: spec[0] for name, spec in CONFIG_FILES.items()}
-    if fe is not None:
-        sections["fe"] = to_params(fe)
-        files["fe"] = FE_CONFIG_FILE[0]
+    sections.update({name: to_params(section) for name, section in optional.items()})
     if args.json:
         print_json({"directory": cfg.directory, **sections})
         return 0
     print(f"config OK: {cfg.directory}")
     for name, params in sections.items():
-        print(f"[{files[name]}]")
+        print(f"[{SECTIONS[name].file}]")
         for key, value in params.items():
             print(f"  {key}: {value}")
     return 0

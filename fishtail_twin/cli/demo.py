@@ -37,11 +37,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from fishtail_twin.cli.sweep import write_paper_figures
     from fishtail_twin.config import load_config
     from fishtail_twin.core.sweep import fit_parabola, run_sweep
     from fishtail_twin.errors import SimulationError
     from fishtail_twin.output import write_table
+    from fishtail_twin.plots import write_paper_figures
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -63,15 +63,15 @@ def run(args: argparse.Namespace) -> int:
         rows = run_sweep(
             cfg, PRESSURES_PA, [f], jobs=args.jobs, progress=bar.update, cycles=args.cycles
         )
-    fit = fit_parabola([r["pressure_Pa"] for r in rows], [r["mean_thrust_N"] for r in rows])
+    fit = fit_parabola([r["pressure_pa"] for r in rows], [r["mean_thrust_n"] for r in rows])
     for r in rows:
         print(
-            f"      {r['pressure_Pa'] / 1e3:5.0f} kPa: mean thrust "
-            f"{r['mean_thrust_N'] * 1e3:7.3f} mN, side-force amplitude "
-            f"{r['side_force_amplitude_N'] * 1e3:7.2f} mN, tip amplitude "
+            f"      {r['pressure_pa'] / 1e3:5.0f} kPa: mean thrust "
+            f"{r['mean_thrust_n'] * 1e3:7.3f} mN, side-force amplitude "
+            f"{r['side_force_amplitude_n'] * 1e3:7.2f} mN, tip amplitude "
             f"{r['tip_amplitude_m'] * 1e3:5.1f} mm, {r['real_time_factor']:.2f}x real time"
         )
-    print(f"      fit T = a p^2: a = {fit['a_N_per_Pa2']:.3g} N/Pa^2, R^2 = {fit['r2']:.4f}")
+    print(f"      fit T = a p^2: a = {fit['a_n_per_pa2']:.3g} N/Pa^2, R^2 = {fit['r2']:.4f}")
     table = [{k: v for k, v in r.items() if not k.startswith("_")} for r in rows]
     for path in write_table(table, out, "sweep") + write_paper_figures(out, rows, fit, f):
         print(f"      wrote {path}")

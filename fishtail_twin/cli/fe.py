@@ -58,10 +58,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _settings(args):
-    from fishtail_twin.config import load_config, load_fe_config
+    from fishtail_twin.config import load_config, load_named_section
 
     cfg = load_config(args.config)
-    fe = load_fe_config(args.config)
+    fe = load_named_section("fe", args.config)
     order = getattr(args, "order", None) or fe.element_order
     if order < 2:
         raise InputError(f"--order: expected >= 2 (Taylor-Hood elements), got {order}")

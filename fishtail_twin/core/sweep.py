@@ -27,7 +27,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -56,14 +56,14 @@ __all__ = [
 
 #: The outputs that are a pure function of the spec (the determinism tests compare these).
 RESULT_KEYS = (
-    "mean_thrust_N",
-    "thrust_amplitude_N",
-    "thrust_2f_amplitude_N",
-    "mean_side_force_N",
-    "side_force_amplitude_N",
-    "side_force_1f_amplitude_N",
+    "mean_thrust_n",
+    "thrust_amplitude_n",
+    "thrust_2f_amplitude_n",
+    "mean_side_force_n",
+    "side_force_amplitude_n",
+    "side_force_1f_amplitude_n",
     "tip_amplitude_m",
-    "mean_power_W",
+    "mean_power_w",
     "cycles_averaged",
     "cycles_dropped",
     "steps",
@@ -103,7 +103,7 @@ def spec_from_config(cfg: TwinConfig, case: Case) -> dict[str, Any]:
 
 def config_from_spec(spec: Mapping[str, Any]) -> TwinConfig:
     """Rebuild and check the case's config (raises ConfigError naming file and key)."""
-    sections = {}
+    sections: dict[str, Any] = {}
     for name, (fname, _, cls) in CONFIG_FILES.items():
         try:
             sections[name] = from_params(cls, spec["config"][name])
@@ -205,7 +205,7 @@ def _fmt(v: Any) -> str:
 
 # --------------------------------------------------------------------------- the case
 #: Sources whose bytes make up the code version: everything a case's numbers depend on.
-_CODE_FILES = ("core/**/*.py", "config.py", "errors.py", "output.py")
+_CODE_FILES = ("core/**/*.py", "config/*.py", "errors.py", "output.py")
 _LIBRARIES = ("numpy", "scipy", "numba", "llvmlite")
 
 
@@ -213,7 +213,7 @@ _LIBRARIES = ("numpy", "scipy", "numba", "llvmlite")
 def code_version() -> str:
     """``<package version>+<12 hex>``: a digest of the physics sources and library versions.
 
-    Any edit of ``fishtail_twin/core``, ``config.py``, ``errors.py`` or ``output.py``, or a
+    Any edit of ``fishtail_twin/core``, ``config/``, ``errors.py`` or ``output.py``, or a
     different Python, NumPy, SciPy or numba, gives another version (and other case keys).
     """
     from fishtail_twin import __version__
@@ -254,7 +254,7 @@ def run_spec(spec: Mapping[str, Any]) -> dict[str, Any]:
         result = run_case(
             cfg, Case(cycles=run["cycles"], coupling=run["coupling"], water=run["water"])
         )
-        out = {
+        out: dict[str, Any] = {
             "status": "ok",
             "stats": dict(result.stats),
             "record": result.record.arrays(),
@@ -272,15 +272,22 @@ def run_spec(spec: Mapping[str, Any]) -> dict[str, Any]:
 
 
 # --------------------------------------------------------------------------- the T = a p^2 fit
-def fit_parabola(p: Sequence[float], y: Sequence[float]) -> dict[str, float]:
+class ParabolaFit(TypedDict):
+    """T = a p^2: ``a_n_per_pa2`` in N/Pa^2, and R^2 about the mean."""
+
+    a_n_per_pa2: float
+    r2: float
+
+
+def fit_parabola(p: Sequence[float], y: Sequence[float]) -> ParabolaFit:
     """Least-squares fit y = a p^2 (through the origin); R^2 about the mean of y."""
-    p = np.asarray(p, float)
-    y = np.asarray(y, float)
-    denom = float(np.sum(p**4))
-    a = float(np.sum(y * p**2) / denom) if denom > 0 else 0.0
-    ss_res = float(np.sum((y - a * p**2) ** 2))
-    ss_tot = float(np.sum((y - y.mean()) ** 2))
-    return {"a_N_per_Pa2": a, "r2": 1.0 - ss_res / ss_tot if ss_tot > 0 else float("nan")}
+    pa = np.asarray(p, float)
+    ya = np.asarray(y, float)
+    denom = float(np.sum(pa**4))
+    a = float(np.sum(ya * pa**2) / denom) if denom > 0 else 0.0
+    ss_res = float(np.sum((ya - a * pa**2) ** 2))
+    ss_tot = float(np.sum((ya - ya.mean()) ** 2))
+    return ParabolaFit(a_n_per_pa2=a, r2=1.0 - ss_res / ss_tot if ss_tot > 0 else float("nan"))
 
 
 # --------------------------------------------------------------------------- library API
@@ -291,8 +298,8 @@ def run_cases(
 ) -> list[dict[str, Any]]:
     """Run (config, case) pairs: in this process (``jobs`` 1) or on a Dask LocalCluster.
 
-    Rows come in the input order, each with the ``simulate --json`` keys, ``pressure_Pa``,
-    ``frequency_Hz``, ``_record`` (time-series arrays) and ``_wake`` (snapshot or None).
+    Rows come in the input order, each with the ``simulate --json`` keys, ``pressure_pa``,
+    ``frequency_hz``, ``_record`` (time-series arrays) and ``_wake`` (snapshot or None).
     The first failing case raises :class:`~fishtail_twin.errors.SimulationError`. Every
     case is checked (:func:`~fishtail_twin.core.scenario.case_steps`) before any runs.
     """
@@ -321,8 +328,8 @@ def run_cases(
         o = outcomes[i]
         rows.append(
             {
-                "pressure_Pa": pump["amplitude_pa"],
-                "frequency_Hz": pump["frequency_hz"],
+                "pressure_pa": pump["amplitude_pa"],
+                "frequency_hz": pump["frequency_hz"],
                 **o["stats"],
                 "_record": o["record"],
                 "_wake": o["wake"],

@@ -3,8 +3,8 @@
 ``run_tables`` meshes the tail, runs both load cases by load stepping
 (:mod:`fishtail_twin.fe.solve`), reduces every converged level to joint angles by one rule
 (:mod:`fishtail_twin.fe.reduction`) and writes ``tip_force.csv`` and ``pressure.csv`` in
-the format of :mod:`fishtail_twin.core.calibration` (``force_N > 0`` along -y at the tail
-end; ``pressure_Pa > 0`` in the left, +y, chambers; angles positive counter-clockwise
+the format of :mod:`fishtail_twin.core.chain.calibration` (``force_n > 0`` along -y at the tail
+end; ``pressure_pa > 0`` in the left, +y, chambers; angles positive counter-clockwise
 about +z), VTU files for ParaView, and optionally Fig. 3 (deformed mid-height sections).
 
 If Newton fails at some level, the rows reached so far are still written (with a comment
@@ -29,8 +29,8 @@ from fishtail_twin.fe.solve import FeSolveError, NewtonStats, solve_levels
 __all__ = ["TableResult", "tail_problem", "run_table", "run_tables", "write_table"]
 
 KINDS = {
-    "tip_force": ("force_N", "N", "tip_force.csv"),
-    "pressure": ("pressure_Pa", "Pa", "pressure.csv"),
+    "tip_force": ("force_n", "N", "tip_force.csv"),
+    "pressure": ("pressure_pa", "Pa", "pressure.csv"),
 }
 
 
@@ -140,7 +140,7 @@ def run_table(
             ng.VTKOutput(
                 ma=mesh,
                 coefs=[problem.displacement(), problem.hydrostatic_pressure()],
-                names=["displacement_m", "hydrostatic_stress_Pa"],
+                names=["displacement_m", "hydrostatic_stress_pa"],
                 filename=str(vtu_dir / f"{kind}_{len(result.load) - 1:02d}"),
                 subdivision=0,
             ).Do()

@@ -85,10 +85,16 @@ def beam(robot: RobotConfig, fe: FeConfig, mesh_size_m: float = 0.005, order: in
     return [
         _record(
             "beam",
-            {"L_m": length, "b_m": b, "d_m": d, "mesh_size_m": mesh_size_m, "order": order},
+            {
+                "length_m": length,
+                "width_m": b,
+                "depth_m": d,
+                "mesh_size_m": mesh_size_m,
+                "order": order,
+            },
             float(-tip),
             float(ref),
-            force_N=force,
+            force_n=force,
             ndof=problem.ndof,
             euler_bernoulli_m=force * length**3 / (3 * e * inertia),
         )
@@ -214,14 +220,14 @@ def inflation(robot: RobotConfig, fe: FeConfig, mesh_size_m: float = 0.003, orde
             {
                 "A_m": a_in,
                 "B_m": b_out,
-                "p_Pa": target,
+                "p_pa": target,
                 "p_over_pmax": 0.8,
                 "mesh_size_m": mesh_size_m,
                 "order": order,
             },
             float(lam_fe),
             float(lam_ref),
-            p_max_Pa=p_max,
+            p_max_pa=p_max,
             ndof=problem.ndof,
         )
     ]

@@ -38,6 +38,8 @@ import numpy as np
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from sensor_msgs.msg import FluidPressure, JointState
+from std_msgs.msg import Float64, Float64MultiArray
 
 from fishtail_twin.config import ChainConfig, RobotConfig, TopicsConfig, TwinConfig, load_config
 from fishtail_twin.core.chain import Chain
@@ -46,12 +48,11 @@ from fishtail_twin.core.twin import CouplingMemory, structure_step
 from fishtail_twin.errors import ConfigError
 from fishtail_twin.ros import convert, topics
 from fishtail_twin.ros.params import ConfigParameters
+from fishtail_twin.ros.registry import TIME_MODES
 from fishtail_twin.ros.spin import run_node
 from fishtail_twin.ros.timing import StepTimer
 
-__all__ = ["DynamicsNode", "MODES", "main"]
-
-MODES = ("lockstep", "realtime")
+__all__ = ["DynamicsNode", "main"]
 
 
 class DynamicsNode(Node):
@@ -67,8 +68,10 @@ class DynamicsNode(Node):
             "lockstep",
             ParameterDescriptor(description="lockstep | realtime", read_only=True),
         ).value
-        if self.mode not in MODES:
-            raise ConfigError(f"expected one of {list(MODES)}, got {self.mode!r}", key="time_mode")
+        if self.mode not in TIME_MODES:
+            raise ConfigError(
+                f"expected one of {list(TIME_MODES)}, got {self.mode!r}", key="time_mode"
+            )
         self.chain = Chain(robot, chain_cfg)
         self.dt_ns = int(round(chain_cfg.dt_s * 1e9))
         if self.dt_ns < 1:
@@ -81,14 +84,14 @@ class DynamicsNode(Node):
         self.run_until_ns: int | None = None
         self._pressure: dict[int, float] = {}
         self._torques: dict[int, np.ndarray] = {}
-        self._added: dict[float, np.ndarray] = {}
+        self._added: dict[float, tuple[np.ndarray, np.ndarray | None]] = {}
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._wall0 = 0.0
-        self._pace_timer = None
+        self._pace_timer: Any = None  # rclpy Timer of the real-time pacing, when armed
         self._last_lag_log = -1e9
         self.max_lag_s = 0.0
         self._published_ns = -1  # stamp of the last state published
-        self.timer = StepTimer()  # wall time of each structure step
+        self.step_timer = StepTimer()  # wall time of each structure step
         self._requested_ns = 0  # last /clock published
         t = self.topics
         self._pub_js = topics.publisher(self, t.joint_states)
@@ -114,7 +117,7 @@ class DynamicsNode(Node):
             self._start(run_until_s)
 
     # ------------------------------------------------------------------ inputs
-    def _on_run_until(self, msg: Any) -> None:
+    def _on_run_until(self, msg: Float64) -> None:
         self._start(float(msg.data))
 
     def _start(self, run_until_s: float) -> None:
@@ -131,19 +134,19 @@ class DynamicsNode(Node):
             self._wall0 = time.monotonic() - self.k * self.dt
             self._request_next()
 
-    def _on_pressure(self, msg: Any) -> None:
+    def _on_pressure(self, msg: FluidPressure) -> None:
         ns, p = convert.pressure_from_msg(msg)
         if ns == (self.k + 1) * self.dt_ns:
             self._pressure[ns] = p
             self._try_step()
 
-    def _on_torques(self, msg: Any) -> None:
+    def _on_torques(self, msg: JointState) -> None:
         ns, _, _, effort = convert.joint_state_arrays(msg)
         if ns == self.k * self.dt_ns:
             self._torques[ns] = effort
             self._try_step()
 
-    def _on_added_mass(self, msg: Any) -> None:
+    def _on_added_mass(self, msg: Float64MultiArray) -> None:
         t, m_a, acc = convert.added_mass_from_msg(msg)
         if t == self.state.t:
             self._added[t] = (m_a, acc)
@@ -170,7 +173,7 @@ class DynamicsNode(Node):
             added_mass_acceleration=acc,
         )
         # structure_step returns the coupling memory (Q_rest,k); fed back next step.
-        with self.timer:
+        with self.step_timer:
             self.state, self._rest = structure_step(
                 self.chain, self.state, p1, loads, self._rest, dt=self.dt
             )

@@ -34,9 +34,12 @@ from typing import Any
 
 import numpy as np
 from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
 
 from fishtail_twin.config import HydroConfig, RobotConfig, TopicsConfig, TwinConfig, load_config
 from fishtail_twin.core.chain import Chain, ChainState
+from fishtail_twin.core.hydro.loads import HydroModel
 from fishtail_twin.core.kinematics import LinkKinematics
 from fishtail_twin.core.scenario import make_water
 from fishtail_twin.ros import convert, topics
@@ -74,10 +77,12 @@ class HydroNode(Node):
         cfg = dataclasses.replace(base, robot=robot, hydro=hydro, topics=self.topics)
         self.chain = Chain(cfg.robot, cfg.chain)
         self.rho = robot.water_density_kg_m3
-        self.water = make_water(cfg, hydro.model)
+        water = make_water(cfg, hydro.model)
+        assert water is not None  # hydro.model is one of HYDRO_MODELS (panel, standin)
+        self.water: HydroModel = water
         self.get_logger().info(f"water model: {hydro.model} ({type(self.water).__name__})")
         self.steps = 0
-        self.timer = StepTimer()  # wall time of each water-model step
+        self.step_timer = StepTimer()  # wall time of each water-model step
         self._q: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._qdd: dict[int, tuple[float, np.ndarray]] = {}
         self._done_ns = -1
@@ -95,13 +100,13 @@ class HydroNode(Node):
         topics.subscription(self, t.joint_states, self._on_joint_states)
         topics.subscription(self, t.joint_accelerations, self._on_qdd)
 
-    def _on_joint_states(self, msg: Any) -> None:
+    def _on_joint_states(self, msg: JointState) -> None:
         ns, q, qd, _ = convert.joint_state_arrays(msg)
         if ns > self._done_ns:
             self._q[ns] = (q, qd)
             self._try_solve(ns)
 
-    def _on_qdd(self, msg: Any) -> None:
+    def _on_qdd(self, msg: Float64MultiArray) -> None:
         t, qdd = convert.stamped_array_from_msg(msg)
         ns = convert.seconds_to_ns(t)
         if ns > self._done_ns:
@@ -118,7 +123,7 @@ class HydroNode(Node):
                 del pending[old]
         state = ChainState(t, q, qd, qdd, qdd.copy(), np.zeros_like(q))
         kin = self.chain.kinematics(state)
-        with self.timer:
+        with self.step_timer:
             loads = self.water.step(kin)
         self.steps += 1
         a = loads.added_mass_acceleration if loads.added_mass_acceleration is not None else qdd

@@ -6,10 +6,11 @@ import dataclasses
 import json
 
 import numpy as np
+import pytest
 
 from fishtail_twin.cli import main
-from fishtail_twin.core import chain_defaults as cd
 from fishtail_twin.core.chain import Chain
+from fishtail_twin.core.chain import defaults as cd
 
 #: The beam-theory chain.yaml was derived with the placeholder E = 0.75 MPa, before the FE
 #: stage cited RTV 25's modulus (0.92 MPa, Gent 1958) in robot.yaml.
@@ -64,6 +65,7 @@ def test_strip_drag_dissipates(cfg):
     np.testing.assert_allclose(v_n[3], v @ normal, rtol=1e-12)
 
 
+@pytest.mark.slow
 def test_time_domain_tip_amplitude_matches_linear_estimate(cfg):
     """300 kPa, 1 Hz, provisional water, with the strip-sized torque (before the panel
     factor): the describing-function estimate is 2.500 cm by construction; the time-domain
@@ -77,6 +79,7 @@ def test_time_domain_tip_amplitude_matches_linear_estimate(cfg):
     np.testing.assert_allclose(simulated, linear, rtol=0.02)
 
 
+@pytest.mark.slow
 def test_chain_info_json(capsys):
     assert main(["chain-info", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

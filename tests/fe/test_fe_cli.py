@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from fishtail_twin.cli import main
-from fishtail_twin.config import default_config_dir, load_fe_config
+from fishtail_twin.config import default_config_dir, load_named_section
 from fishtail_twin.errors import ConfigError
 
 
@@ -32,7 +32,7 @@ def _edit(path, key, value):
 
 
 def test_fe_yaml_loads():
-    fe = load_fe_config()
+    fe = load_named_section("fe")
     assert fe.element_order == 2 and fe.mesh_size_m > 0
 
 
@@ -57,7 +57,7 @@ def test_bad_values_are_one_line_errors(cfg_dir, capsys, file, key, value, words
 def test_missing_fe_yaml(cfg_dir):
     (cfg_dir / "fe.yaml").unlink()
     with pytest.raises(ConfigError, match="fe.yaml: file not found"):
-        load_fe_config(cfg_dir)
+        load_named_section("fe", cfg_dir)
 
 
 def test_validate_uniaxial_json(capsys):

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from fishtail_twin.config import load_config
-from fishtail_twin.core.calibration import calibrate, read_table
+from fishtail_twin.core.chain.calibration import calibrate, read_table
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "fe"
 ORDER = 3  # the torque polynomial order used for the committed chain (docs/chain_defaults.md)
@@ -23,8 +23,8 @@ LOW_FRACTION = 0.4
 @pytest.fixture(scope="module")
 def fitted():
     cfg = load_config()
-    tip = read_table(DOCS / "tip_force.csv", "force_N", cfg.robot.n_links)
-    press = read_table(DOCS / "pressure.csv", "pressure_Pa", cfg.robot.n_links)
+    tip = read_table(DOCS / "tip_force.csv", "force_n", cfg.robot.n_links)
+    press = read_table(DOCS / "pressure.csv", "pressure_pa", cfg.robot.n_links)
     return cfg, tip, press, calibrate(cfg.robot, cfg.chain, tip, press, order=ORDER)
 
 
@@ -68,12 +68,12 @@ def test_chain_first_frequency_matches_fe_modes():
     inertia: first natural frequency in air within 10 % of the FE's first lateral bending
     mode (measured: 5.775 vs 5.787 Hz, -0.2 %)."""
     pytest.importorskip("ngsolve")
-    from fishtail_twin.config import ChainConfig, load_fe_config, load_section
+    from fishtail_twin.config import ChainConfig, load_named_section, load_section
     from fishtail_twin.core.chain import Chain
     from fishtail_twin.fe.modes import bending_modes, fe_link_inertia, modes_problem
 
     cfg = load_config()
-    fe = load_fe_config()
+    fe = load_named_section("fe")
     chain_cfg = load_section(DOCS / "chain.yaml", ChainConfig)
     problem = modes_problem(cfg.robot, fe, fe.mesh_size_m, fe.element_order)
     modes = bending_modes(problem, 3)

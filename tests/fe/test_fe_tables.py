@@ -9,13 +9,13 @@ import pytest
 
 pytest.importorskip("ngsolve")
 
-from fishtail_twin.bench.fe import (  # noqa: E402
+from benchmarks.fe import (  # noqa: E402
     COARSE_LEVELS,
     COARSE_MESH_M,
     COARSE_PRESSURE_PA,
 )
-from fishtail_twin.config import load_config, load_fe_config  # noqa: E402
-from fishtail_twin.core.calibration import calibrate, read_table  # noqa: E402
+from fishtail_twin.config import load_config, load_named_section  # noqa: E402
+from fishtail_twin.core.chain.calibration import calibrate, read_table  # noqa: E402
 from fishtail_twin.fe.tables import run_tables  # noqa: E402
 
 
@@ -23,7 +23,7 @@ from fishtail_twin.fe.tables import run_tables  # noqa: E402
 def coarse(tmp_path_factory):
     cfg = load_config()
     fe = dataclasses.replace(
-        load_fe_config(), tip_force_levels=COARSE_LEVELS, pressure_levels=COARSE_LEVELS
+        load_named_section("fe"), tip_force_levels=COARSE_LEVELS, pressure_levels=COARSE_LEVELS
     )
     out = tmp_path_factory.mktemp("fe")
     # 3 rows to 90 kPa: below the ballooning limit (~110-125 kPa on this mesh)
@@ -38,8 +38,8 @@ def test_tables_have_the_calibration_format_and_signs(coarse):
     cfg, summary, results = coarse
     assert summary["errors"] == []
     n = cfg.robot.n_links
-    tip = read_table(summary["tip_force_csv"], "force_N", n)
-    press = read_table(summary["pressure_csv"], "pressure_Pa", n)
+    tip = read_table(summary["tip_force_csv"], "force_n", n)
+    press = read_table(summary["pressure_csv"], "pressure_pa", n)
     assert tip.load.tolist() == pytest.approx([0, 0.5 / 3, 1.0 / 3, 0.5])
     assert press.load[-1] == pytest.approx(9.0e4)
     for table in (tip, press):
@@ -58,8 +58,8 @@ def test_chain_fitted_to_them_reproduces_the_angles(coarse):
     """The paper's Fig. 5 claim on these tables: within 5 % of the FE bending angle."""
     cfg, summary, _ = coarse
     n = cfg.robot.n_links
-    tip = read_table(summary["tip_force_csv"], "force_N", n)
-    press = read_table(summary["pressure_csv"], "pressure_Pa", n)
+    tip = read_table(summary["tip_force_csv"], "force_n", n)
+    press = read_table(summary["pressure_csv"], "pressure_pa", n)
     result = calibrate(cfg.robot, cfg.chain, tip, press, order=3)
     fe_total = press.theta[1:].sum(axis=1)
     chain_total = result.pressure_angles[1:].sum(axis=1)

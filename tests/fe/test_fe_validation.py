@@ -14,14 +14,14 @@ import pytest
 
 pytest.importorskip("ngsolve")
 
-from fishtail_twin.config import load_config, load_fe_config  # noqa: E402
+from fishtail_twin.config import load_config, load_named_section  # noqa: E402
 from fishtail_twin.fe.validation import run_case, sphere_pressure  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def setup():
     cfg = load_config()
-    return cfg.robot, dataclasses.replace(load_fe_config(), threads=1)
+    return cfg.robot, dataclasses.replace(load_named_section("fe"), threads=1)
 
 
 def test_uniaxial_within_0_1_percent(setup):

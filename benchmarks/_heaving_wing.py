@@ -1,16 +1,18 @@
 """The matched heaving-wing case of the Ptera Software comparison, and our half of it.
 
-The case (REFERENCE.md §6): a rectangular wing of chord c = 0.1 m and span b = 0.6 m
-(AR 6) in a free stream U = 1 m/s heaves as y(t) = h0 sin(omega t), h0 = 0.025 m, at the
+The case (our matched setup, BENCHMARKS.md, Ptera Software suite): a rectangular wing of
+chord c = 0.1 m and span b = 0.6 m (AR 6) in a free stream U = 1 m/s heaves as
+y(t) = h0 sin(omega t), h0 = 0.025 m, at the
 reduced frequency k = omega (c/2) / U = 0.5, with 40 time steps per cycle for 3 cycles. The
 whole wake is kept (it grows by one row a step on both sides, no truncation).
 
-Frame of our solver (as in :mod:`fishtail_twin.core.hydro.validation`): the wing moves
+Frame of our solver (as in :mod:`fishtail_twin.core.hydro.validation`, whose rigid wing
+motion it shares): the wing moves
 toward +x, so the free stream in the body frame is (-U, 0, 0); the leading edge is on
 x = 0, the trailing edge at x = -c, span along z, heave and lift along +y (up). Ptera's
 geometry axes have z up, so its heave ``Ler_z(t) = h0 sin(2 pi t / T)`` is the same motion.
 
-Lift reference: Theodorsen (NACA Report 496, 1935; REFERENCE.md §4), 2D, pure heave:
+Lift reference: Theodorsen (NACA Report 496, 1935), 2D, pure heave:
 |C_L| / (h0/c) = 3.808 at k = 0.5, i.e. |C_L| = 0.952 for h0/c = 0.25. Both codes model a
 finite AR-6 wing, so their whole-wing C_L is expected below that (finite-span downwash).
 """
@@ -103,7 +105,7 @@ class HeavingWingCase:
 
 
 def matched_case(**changes) -> HeavingWingCase:
-    """The REFERENCE §6 case (6 x 18 lattice), with optional field changes."""
+    """The matched case (6 x 18 lattice), with optional field changes."""
     return HeavingWingCase(**changes)
 
 
@@ -191,6 +193,7 @@ def run_ours(case: HeavingWingCase, free_wake: bool) -> Run:
     import numba
 
     from fishtail_twin.core.hydro.solver import PanelSolver, StepInput
+    from fishtail_twin.core.hydro.validation.wings import rigid_motion
 
     t0 = time.perf_counter()
     mesh = our_mesh(case)
@@ -203,6 +206,7 @@ def run_ours(case: HeavingWingCase, free_wake: bool) -> Run:
         rigid_groups=np.zeros(mesh.n_panels, dtype=np.int64),
     )
     q_area = 0.5 * RHO * case.speed**2 * case.chord * case.span
+    origin = np.zeros(3)  # pure heave: no pitch, so no pivot
     setup = time.perf_counter() - t0
     times = case.times()
     step_s = np.empty(case.n_steps)
@@ -211,10 +215,7 @@ def run_ours(case: HeavingWingCase, free_wake: bool) -> Run:
     for i, t in enumerate(times):
         t0 = time.perf_counter()
         y, yd = case.heave_at(float(t))
-        pos = mesh.vertices.copy()
-        pos[:, 1] += y
-        vel = np.zeros_like(pos)
-        vel[:, 1] = yd
+        pos, vel = rigid_motion(mesh, y, yd, 0.0, 0.0, origin)
         res = solver.solve(StepInput(float(t), pos, vel), wake)
         wake = res.wake
         cl[i] = res.total_force()[1] / q_area

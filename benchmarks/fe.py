@@ -14,17 +14,17 @@ NAME = "fe"
 COARSE_MESH_M = 0.015
 COARSE_LEVELS = 3
 COARSE_PRESSURE_PA = 9.0e4
-SUMMARY = Path(__file__).resolve().parents[2] / "docs" / "fe" / "tables_summary.json"
+SUMMARY = Path(__file__).resolve().parents[1] / "docs" / "fe" / "tables_summary.json"
 
 
 def run(quick: bool = False) -> str:
     import dataclasses
 
-    from fishtail_twin.config import load_config, load_fe_config
+    from fishtail_twin.config import load_config, load_named_section
     from fishtail_twin.fe.tables import run_tables
 
     cfg = load_config()
-    fe = load_fe_config()
+    fe = load_named_section("fe")
     rows = []
     coarse = dataclasses.replace(fe, tip_force_levels=COARSE_LEVELS, pressure_levels=COARSE_LEVELS)
     meshes = [("coarse (tests)", COARSE_MESH_M, coarse, COARSE_PRESSURE_PA)]
