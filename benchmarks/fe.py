@@ -29,7 +29,7 @@ def run(quick: bool = False) -> str:
     coarse = dataclasses.replace(fe, tip_force_levels=COARSE_LEVELS, pressure_levels=COARSE_LEVELS)
     meshes = [("coarse (tests)", COARSE_MESH_M, coarse, COARSE_PRESSURE_PA)]
     if not quick:
-        meshes.append(("default (fe.yaml)", fe.mesh_size_m, fe, cfg.pump.rated_pressure_pa))
+        meshes.append(("default (fe.yaml)", fe.mesh_size_m, fe, fe.pressure_max_pa))
     load0 = os.getloadavg()[0]
     for label, size, settings, p_top in meshes:
         with tempfile.TemporaryDirectory() as tmp:

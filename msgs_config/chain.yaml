@@ -7,6 +7,7 @@
 #   strip-theory water model (e = 0.0198), then rescaled x 1.3148 so that the coupled
 #   panel-method twin meets it (fishtail_twin/core/chain/sizing.py).
 # `fishtail-twin calibrate` replaces stiffness and torque from FE tables.
+# rated_pressure_pa: the torque is linear and was sized at the pump's rated 300 kPa.
 /fishtail/dynamics:
   ros__parameters:
     n_joints: 4
@@ -14,6 +15,7 @@
     damping_nms_per_rad: [0.004433, 0.002607, 0.001367, 0.0006002]
     torque_poly_order: 1
     torque_poly_coeffs: [8.698e-08, 6.106e-08, 3.971e-08, 2.293e-08]
+    rated_pressure_pa: 300000.0
     dt_s: 0.02
     integrator: generalized_alpha
     rho_infinity: 0.8

@@ -26,6 +26,7 @@
     - -1.271e-07
     - -1.276e-13
     - 1.403e-17
+    rated_pressure_pa: 125000.0
     dt_s: 0.02
     integrator: generalized_alpha
     rho_infinity: 0.8

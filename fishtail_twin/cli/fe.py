@@ -33,6 +33,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar=("NF", "NP"),
         help="non-zero rows of the tip-force and pressure tables (fe.yaml)",
     )
+    t.add_argument(
+        "--max-pressure",
+        type=positive(float),
+        metavar="PA",
+        help="top of the pressure table, the tail's rated pressure (fe.yaml pressure_max_pa)",
+    )
     t.add_argument("--no-vtu", action="store_true", help="skip the ParaView VTU files")
     t.add_argument("--plot", action="store_true", help="write Fig. 3 (deformed sections)")
     t.add_argument("--json", action="store_true", help="print the run summary as JSON")
@@ -92,7 +98,7 @@ def _tables(args) -> int:
     summary, results = run_tables(
         cfg.robot,
         fe,
-        cfg.pump.rated_pressure_pa,
+        args.max_pressure or fe.pressure_max_pa,
         out,
         mesh_size,
         order,
@@ -112,16 +118,33 @@ def _tables(args) -> int:
             f"{summary['seconds_per_newton_step']:.2f} s each; {summary['wall_time_s']:.0f} s"
         )
         print(f"largest principal stretch: {summary['max_principal_stretch']:.3f}")
+        if not summary["errors"]:
+            print(
+                f"pressure table to {summary['rated_pressure_pa']:g} Pa (pressure_max_pa): a "
+                "chain calibrated from it is rated to there"
+            )
         if "fig3" in summary:
             print(f"wrote {summary['fig3']}")
     if summary["errors"]:
         r = results["pressure"] if results["pressure"].error else results["tip_force"]
+        hint = limit_hint(summary) if results["pressure"].error else ""
         raise FeSolveError(
-            "; ".join(summary["errors"]) + " (the rows reached were written)",
+            "; ".join(summary["errors"]) + " (the rows reached were written)" + hint,
             failed_load=math.nan,
             reached=r.load[-1] if r.load else 0.0,
         )
     return 0
+
+
+def limit_hint(summary: dict) -> str:
+    """What to do when the pressure table stopped early (Newton failed: ballooning)."""
+    reached, asked = summary["rated_pressure_pa"], summary["pressure_max_pa"]
+    if reached <= 0.0:
+        return "; no pressure row converged: check the mesh and fe.yaml's Newton settings"
+    return (
+        f"; the tail's limit is below the requested {asked:g} Pa: rerun with --max-pressure "
+        f"{reached:g} (or lower; fe.yaml pressure_max_pa) for a table that ends below it"
+    )
 
 
 def _validate(args) -> int:

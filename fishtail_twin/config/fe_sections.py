@@ -52,6 +52,11 @@ class FeConfig(Section):
     """Numerical settings of the finite-element stage (``fe.yaml``); see
     :mod:`fishtail_twin.fe`. Not part of :class:`~fishtail_twin.config.TwinConfig`. The
     geometry and materials are in ``robot.yaml``.
+
+    ``pressure_max_pa`` is the top of the pressure table and so the rated pressure of the
+    chain calibrated from it (``chain.yaml`` ``rated_pressure_pa``): the tail's, not the
+    pump's. Keep it below the tail's ballooning limit (the level where Newton fails, e.g.
+    near 131 kPa for the default tail at the default mesh, docs/fe_model.md).
     """
 
     mesh_size_m: float = param("m", "largest tetrahedron edge (netgen maxh)", gt=0)
@@ -61,8 +66,11 @@ class FeConfig(Section):
     element_order: int = param("1", "displacement order p (pressure p - 1, Taylor-Hood)", ge=1)
     tip_force_max_n: float = param("N", "largest tip force of the tip-force table", gt=0)
     tip_force_levels: int = param("1", "non-zero rows of the tip-force table", ge=1)
+    pressure_max_pa: float = param(
+        "Pa", "top of the pressure table: the tail's rated pressure, below its ballooning", gt=0
+    )
     pressure_levels: int = param(
-        "1", "non-zero rows of the pressure table, evenly up to the rated pressure", ge=1
+        "1", "non-zero rows of the pressure table, evenly up to pressure_max_pa", ge=1
     )
     load_increments_per_level: int = param("1", "Newton load steps between table rows", ge=1)
     max_step_halvings: int = param("1", "load-step bisections before Newton gives up", ge=0)

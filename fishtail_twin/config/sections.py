@@ -138,6 +138,12 @@ class ChainConfig(Section):
     The pressure torque on joint i is odd in p:
     tau_i(p) = sign(p) * sum_k c[i, k] |p|^(k+1), with ``torque_poly_coeffs`` the flat,
     row-major (n_joints x torque_poly_order) array of c in N*m/Pa^(k+1).
+
+    ``rated_pressure_pa`` is the largest |p| the torque is valid to: for a chain calibrated
+    from FE tables, the top of its pressure table (a polynomial fit is not extrapolated).
+    A run whose pressure amplitude exceeds it is refused
+    (:func:`fishtail_twin.core.scenario.configure`), and a pressure beyond it at run time
+    (a controller's command) gets the torque at ``rated_pressure_pa``.
     """
 
     n_joints: int = param("1", ge=1)
@@ -145,6 +151,9 @@ class ChainConfig(Section):
     damping_nms_per_rad: tuple[float, ...] = param("N*m*s/rad", "structural damper per joint", ge=0)
     torque_poly_order: int = param("1", "order of the pressure-torque polynomial", ge=1)
     torque_poly_coeffs: tuple[float, ...] = param("N*m/Pa^k", "flat n_joints x order")
+    rated_pressure_pa: float = param(
+        "Pa", "largest |p| the pressure torque is valid to (held there beyond it)", gt=0
+    )
     dt_s: float = param("s", "fixed time step of the chain (and of the coupled twin)", gt=0)
     integrator: str = param("", "time integrator", choices=CHAIN_INTEGRATORS)
     rho_infinity: float = param("1", "spectral radius at infinity (generalized-alpha)", ge=0, le=1)

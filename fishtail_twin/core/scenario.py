@@ -96,6 +96,13 @@ def configure(cfg: TwinConfig, case: Case) -> TwinConfig:
         if not (math.isfinite(case.frequency_hz) and case.frequency_hz > 0):
             raise InputError(f"--frequency must be > 0 Hz, got {case.frequency_hz!r}")
         pump = dataclasses.replace(pump, frequency_hz=float(case.frequency_hz))
+    peak, rated = pump.amplitude_pa + abs(pump.bias_pa), cfg.chain.rated_pressure_pa
+    if pump.mode == "harmonic" and peak > rated * (1.0 + 1e-12):
+        raise InputError(
+            f"peak pressure {peak:g} Pa is above the chain's rated {rated:g} Pa "
+            f"(chain.yaml rated_pressure_pa: its pressure torque is fitted to FE data up to "
+            f"there, beyond which the tail is not modelled); run with --pressure <= {rated:g}"
+        )
     hydro = cfg.hydro
     if case.speed_m_s is not None:
         if not (math.isfinite(case.speed_m_s) and case.speed_m_s >= 0):

@@ -7,8 +7,11 @@ the format of :mod:`fishtail_twin.core.chain.calibration` (``force_n > 0`` along
 end; ``pressure_pa > 0`` in the left, +y, chambers; angles positive counter-clockwise
 about +z), VTU files for ParaView, and optionally Fig. 3 (deformed mid-height sections).
 
-If Newton fails at some level, the rows reached so far are still written (with a comment
-naming the failure) and the :class:`~fishtail_twin.fe.solve.FeSolveError` is re-raised.
+The pressure table runs to ``fe.yaml`` ``pressure_max_pa``, the tail's rated pressure,
+which is kept below its ballooning limit (docs/fe_model.md). If Newton fails at some level
+anyway (another design), the rows reached so far are still written (with a comment naming
+the failure); the summary's ``errors`` and ``rated_pressure_pa`` (the last pressure row
+reached) say so, and ``fishtail-twin fe tables`` exits with an error naming the level.
 """
 
 from __future__ import annotations
@@ -192,18 +195,18 @@ def write_table(result: TableResult, path: Path, note: str) -> Path:
     return path
 
 
-def table_levels(kind: str, fe: FeConfig, rated_pressure_pa: float) -> np.ndarray:
+def table_levels(kind: str, fe: FeConfig, pressure_max_pa: float) -> np.ndarray:
     """Load levels of a table: 0 and equal steps to the maximum (``fe.tip_force_levels``
-    to ``tip_force_max_n``; ``fe.pressure_levels`` to the rated pressure)."""
+    to ``tip_force_max_n``; ``fe.pressure_levels`` to ``pressure_max_pa``)."""
     if kind == "tip_force":
         return np.linspace(0.0, fe.tip_force_max_n, fe.tip_force_levels + 1)
-    return np.linspace(0.0, rated_pressure_pa, fe.pressure_levels + 1)
+    return np.linspace(0.0, pressure_max_pa, fe.pressure_levels + 1)
 
 
 def run_tables(
     robot: RobotConfig,
     fe: FeConfig,
-    rated_pressure_pa: float,
+    pressure_max_pa: float,
     out: Path,
     mesh_size_m: float,
     order: int,
@@ -227,7 +230,7 @@ def run_tables(
     files = {}
     ndof = 0
     for kind in KINDS:
-        levels = table_levels(kind, fe, rated_pressure_pa)
+        levels = table_levels(kind, fe, pressure_max_pa)
         ndof = tail_problem(robot, mesh, order, kind).ndof if not ndof else ndof
         note = (
             f"FE table written by `{command}`\n"
@@ -236,6 +239,12 @@ def run_tables(
             "Joint angles: polyline through the deformed joint points of the neutral-layer "
             "midline (fishtail_twin/fe/reduction.py)."
         )
+        if kind == "pressure":
+            note += (
+                f"\nRows to {pressure_max_pa:g} Pa (fe.yaml pressure_max_pa): the tail's rated "
+                "pressure, below its ballooning limit; a chain calibrated from this table is "
+                "rated to its last row."
+            )
         path = out / KINDS[kind][2]
         res = run_table(
             robot,
@@ -276,6 +285,8 @@ def run_tables(
             k: float(np.sum(r.theta[-1])) if r.theta else 0.0 for k, r in results.items()
         },
         "max_load_reached": {k: r.load[-1] if r.load else 0.0 for k, r in results.items()},
+        "pressure_max_pa": pressure_max_pa,
+        "rated_pressure_pa": results["pressure"].load[-1] if results["pressure"].load else 0.0,
         "errors": [r.error for r in results.values() if r.error],
     }
     return summary, results

@@ -40,6 +40,21 @@ def test_calibrate_examples_json(tmp_path, capsys):
     )
     assert chain.torque_poly_order == 2
     assert fig.read_bytes()[:4] == b"\x89PNG"
+    assert result["rated_pressure_pa"] == chain.rated_pressure_pa == 3e5  # the table's top
+    assert "Rated to 300000 Pa, the pressure table's top" in out.read_text()
+
+
+def test_calibrate_rederives_the_dampers_on_request(tmp_path, capsys):
+    out = tmp_path / "chain.yaml"
+    assert main(calibrate_args(TIP, out, "--damping-ratio", "0.05")) == 0
+    assert "rated pressure: 300000 Pa" in capsys.readouterr().out
+    chain = load_section(out, ChainConfig)
+    ratio = np.array(chain.damping_nms_per_rad) / np.array(chain.stiffness_nm_per_rad)
+    np.testing.assert_allclose(ratio, ratio[0], rtol=1e-6)  # stiffness-proportional
+    assert "0.05 of critical in the first in-air mode" in out.read_text()
+    with pytest.raises(SystemExit) as usage:  # argparse: a usage error, exit code 2
+        main(calibrate_args(TIP, out, "--damping-ratio", "-1"))
+    assert usage.value.code == 2
 
 
 @pytest.mark.parametrize(

@@ -98,6 +98,25 @@ def test_order_one_fit_of_quadratic_data_reports_its_error(cfg, tables):
     assert result.max_abs_angle_error_rad > 1e-2
 
 
+def test_chain_is_rated_to_the_pressure_table_and_dampers_follow_the_springs(cfg, tables):
+    from fishtail_twin.core.chain.defaults import rayleigh_damping
+
+    tip, press = read_table(tables[0], "force_n", 4), read_table(tables[1], "pressure_pa", 4)
+    kept = calibrate(cfg.robot, cfg.chain, tip, press, order=2)
+    assert kept.chain_config.rated_pressure_pa == 3e5  # the table's largest |p|
+    assert kept.chain_config.damping_nms_per_rad == cfg.chain.damping_nms_per_rad
+    top = dataclasses.replace(press, load=press.load[:7], theta=press.theta[:7])  # -3e5..0
+    assert calibrate(cfg.robot, cfg.chain, tip, top, 2).chain_config.rated_pressure_pa == 3e5
+    fitted = calibrate(cfg.robot, cfg.chain, tip, press, order=2, damping_ratio=0.05)
+    d = np.array(fitted.chain_config.damping_nms_per_rad)
+    np.testing.assert_allclose(d, rayleigh_damping(Chain(cfg.robot, fitted.chain_config)))
+    # stiffness-proportional on the fitted springs, not the config's
+    np.testing.assert_allclose(d / fitted.stiffness, d[0] / fitted.stiffness[0], rtol=1e-12)
+    assert fitted.to_json()["rated_pressure_pa"] == 3e5
+    with pytest.raises(CalibrationError, match="damping ratio > 0"):
+        calibrate(cfg.robot, cfg.chain, tip, press, order=2, damping_ratio=float("nan"))
+
+
 def test_plot_writes_png(cfg, tables, tmp_path):
     tip_path, press_path, *_ = tables
     press = read_table(press_path, "pressure_pa", 4)

@@ -300,6 +300,23 @@ def test_pressure_torque_is_odd_polynomial(cfg):
     assert np.all(chain.pressure_torque(0.0) == 0.0)
 
 
+def test_pressure_torque_is_held_beyond_the_rated_pressure(cfg, caplog):
+    chain = make_chain(
+        cfg,
+        torque_poly_order=2,
+        torque_poly_coeffs=(1e-7, 1e-12, 2e-7, 0.0, 3e-7, 0.0, 4e-7, 5e-13),
+        rated_pressure_pa=1.25e5,
+    )
+    at_rated = chain.pressure_torque(1.25e5)
+    assert at_rated[0] == pytest.approx(1e-7 * 1.25e5 + 1e-12 * 1.25e5**2, rel=1e-14)
+    with caplog.at_level("WARNING"):
+        np.testing.assert_array_equal(chain.pressure_torque(3e5), at_rated)
+        np.testing.assert_array_equal(chain.pressure_torque(-2e5), -at_rated)
+    warnings = [r for r in caplog.records if "rated_pressure_pa" in r.getMessage()]
+    assert len(warnings) == 1  # once per chain, naming the key
+    assert "300000 Pa is above the chain's rated 125000 Pa" in warnings[0].getMessage()
+
+
 def test_bar_thickness_taper(cfg):
     # 4 bars of 0.03 m, 0.025 -> 0.010 m: mid-bars at 1/8, 3/8, 5/8, 7/8 of the tail
     np.testing.assert_allclose(

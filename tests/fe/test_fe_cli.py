@@ -41,6 +41,7 @@ def test_fe_yaml_loads():
     [
         ("fe.yaml", "element_order", 1, "order >= 2"),
         ("fe.yaml", "mesh_size_m", -1.0, "value > 0"),
+        ("fe.yaml", "pressure_max_pa", 0.0, "value > 0"),
         ("robot.yaml", "tail_structure.silicone_poisson_ratio", 0.5, "< 0.5"),
         ("robot.yaml", "tail_structure.chamber_length_m", 0.05, "shorter than the pitch"),
         ("robot.yaml", "tail_structure.chamber_outer_wall_m", 0.005, "no depth"),
@@ -52,6 +53,16 @@ def test_bad_values_are_one_line_errors(cfg_dir, capsys, file, key, value, words
     err = capsys.readouterr().err
     assert code == 2 and words in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_a_table_that_stopped_early_says_how_to_end_it_below_the_limit():
+    from fishtail_twin.cli.fe import limit_hint
+
+    hint = limit_hint({"rated_pressure_pa": 131250.0, "pressure_max_pa": 3e5})
+    assert "below the requested 300000 Pa" in hint and "--max-pressure 131250" in hint
+    assert "no pressure row converged" in limit_hint(
+        {"rated_pressure_pa": 0.0, "pressure_max_pa": 3e5}
+    )
 
 
 def test_missing_fe_yaml(cfg_dir):

@@ -42,6 +42,7 @@ def test_tables_have_the_calibration_format_and_signs(coarse):
     press = read_table(summary["pressure_csv"], "pressure_pa", n)
     assert tip.load.tolist() == pytest.approx([0, 0.5 / 3, 1.0 / 3, 0.5])
     assert press.load[-1] == pytest.approx(9.0e4)
+    assert summary["rated_pressure_pa"] == summary["pressure_max_pa"] == pytest.approx(9.0e4)
     for table in (tip, press):
         np.testing.assert_allclose(table.theta[0], 0.0, atol=1e-12)  # unloaded row
         assert np.all(np.diff(table.theta.sum(axis=1)) > 0)  # the tail bends toward -y

@@ -25,6 +25,17 @@ term) is a linear least-squares fit per joint (columns scaled by the largest |p|
 angle units this is the same fit, since theta_j = tau_j / k_j with k_j fixed.
 
 The result reports the largest |q_chain - theta_table| over both tables.
+
+Rated pressure. The torque polynomial is valid over the pressure table only, so the
+calibrated chain's ``rated_pressure_pa`` is the table's largest |p|: the twin refuses a
+run above it and holds the torque there beyond it (:mod:`fishtail_twin.core.chain.model`).
+The FE tables stop below the tail's ballooning limit (docs/fe_model.md), so this is the
+tail's physical range, not the pump's.
+
+Damping (optional, ``damping_ratio``): the dampers of the config used are kept, or are
+rederived for the fitted springs by the default chain's rule, d_i = beta k_i with the
+first in-air mode at ``damping_ratio`` of critical
+(:func:`fishtail_twin.core.chain.defaults.rayleigh_damping`).
 """
 
 from __future__ import annotations
@@ -246,6 +257,8 @@ class CalibrationResult:
         return {
             "stiffness_nm_per_rad": self.stiffness.tolist(),
             "torque_poly_coeffs": self.torque_coeffs.tolist(),
+            "damping_nms_per_rad": list(self.chain_config.damping_nms_per_rad),
+            "rated_pressure_pa": self.chain_config.rated_pressure_pa,
             "max_abs_angle_error_rad": self.max_abs_angle_error_rad,
         }
 
@@ -256,8 +269,11 @@ def calibrate(
     tip_table: FeTable,
     pressure_table: FeTable,
     order: int = 2,
+    damping_ratio: float | None = None,
 ) -> CalibrationResult:
-    """Fit springs (tip-force table) then pressure torques (pressure table)."""
+    """Fit springs (tip-force table) then pressure torques (pressure table); the chain is
+    rated to the pressure table's largest |p|. With ``damping_ratio``, the dampers are
+    rederived for the fitted springs (else kept from ``chain_cfg``)."""
     if order < 1:
         raise CalibrationError(f"expected a torque polynomial order >= 1, got {order}")
     for table in (tip_table, pressure_table):
@@ -271,7 +287,15 @@ def calibrate(
         _with_stiffness(chain_cfg, k),
         torque_poly_order=order,
         torque_poly_coeffs=tuple(float(v) for v in c.ravel()),
+        rated_pressure_pa=float(np.max(np.abs(pressure_table.load))),
     )
+    if damping_ratio is not None:
+        from fishtail_twin.core.chain.defaults import rayleigh_damping
+
+        if not (math.isfinite(damping_ratio) and damping_ratio > 0):
+            raise CalibrationError(f"expected a damping ratio > 0, got {damping_ratio!r}")
+        d = rayleigh_damping(Chain(robot, cfg), damping_ratio)
+        cfg = dataclasses.replace(cfg, damping_nms_per_rad=tuple(float(v) for v in d))
     chain = Chain(robot, cfg)
     tip = _tip_statics(chain, tip_table)
     press = np.array([chain.statics(p) for p in pressure_table.load])

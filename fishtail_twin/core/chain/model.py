@@ -34,7 +34,9 @@ energy in tests/core/test_chain.py)::
     M = T^T M_phi T,   h = T^T h_phi
 
 K = diag(k), D = diag(d). The pressure torque is odd in p,
-tau_i(p) = sign(p) sum_k c_ik |p|^(k+1) (``ChainConfig.torque_coeffs``). Q_ext are
+tau_i(p) = sign(p) sum_k c_ik |p|^(k+1) (``ChainConfig.torque_coeffs``) for |p| up to
+``ChainConfig.rated_pressure_pa`` and held at its value there beyond (the polynomial of
+a calibrated chain is a fit to an FE table that ends there). Q_ext are
 generalized forces from outside (hydro), from :meth:`Chain.generalized_forces` by virtual
 work. M_a is an optional added-mass matrix (joint coordinates, kg*m^2) held constant over
 a step.
@@ -48,6 +50,7 @@ terms, kinematics and statics share its precomputed matrices (mass properties:
 
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import dataclass
 
@@ -58,6 +61,8 @@ from fishtail_twin.core.chain.inertia import LinkInertia, bar_mid_thickness, lin
 from fishtail_twin.core.chain.integrators import generalized_alpha_step, midpoint_step
 from fishtail_twin.core.kinematics import LinkKinematics
 from fishtail_twin.errors import ConfigError, InputError, SimulationError
+
+_LOG = logging.getLogger(__name__)
 
 __all__ = ["ChainState", "Chain", "LinkInertia", "link_inertia", "bar_mid_thickness"]
 
@@ -143,6 +148,8 @@ class Chain:
         self.stiffness = np.diag(np.asarray(chain.stiffness_nm_per_rad, dtype=float))
         self.damping = np.diag(np.asarray(chain.damping_nms_per_rad, dtype=float))
         self.torque_coeffs = np.asarray(chain.torque_coeffs, dtype=float)
+        self.rated_pressure_pa = float(chain.rated_pressure_pa)
+        self._warned_above_rated = False
         n = self.n
         b = np.tril(np.tile(-self.lengths, (n, 1)), -1)
         b[np.arange(n), np.arange(n)] = self.inertia.com_x
@@ -164,9 +171,22 @@ class Chain:
         return self._t.T @ h_phi
 
     def pressure_torque(self, p: float) -> np.ndarray:
-        """tau_p(p) = sign(p) sum_k c_ik |p|^(k+1), (n,), N*m; p in Pa."""
+        """tau_p(p) = sign(p) sum_k c_ik |p|^(k+1), (n,), N*m; p in Pa. Beyond
+        ``rated_pressure_pa`` the torque is held at its value there (one warning per chain):
+        the polynomial is not extrapolated past the data it was fitted to."""
         p = float(p)
-        powers = abs(p) ** np.arange(1, self.torque_coeffs.shape[1] + 1)
+        a = abs(p)
+        if a > self.rated_pressure_pa:
+            if not self._warned_above_rated:
+                self._warned_above_rated = True
+                _LOG.warning(
+                    "pressure %.6g Pa is above the chain's rated %.6g Pa (chain.yaml "
+                    "rated_pressure_pa): the pressure torque is held at its rated value",
+                    p,
+                    self.rated_pressure_pa,
+                )
+            a = self.rated_pressure_pa
+        powers = a ** np.arange(1, self.torque_coeffs.shape[1] + 1)
         return (
             math.copysign(1.0, p) * (self.torque_coeffs @ powers) if p != 0.0 else np.zeros(self.n)
         )
