@@ -81,3 +81,35 @@ def test_chain_first_frequency_matches_fe_modes():
     inertia = fe_link_inertia(problem, cfg.robot)
     chain_hz = Chain(cfg.robot, chain_cfg, inertia=inertia).natural_frequencies()[0]
     assert abs(chain_hz - first) / first < 0.10
+
+
+def _mesh_study_finest(kind: str) -> tuple[np.ndarray, np.ndarray]:
+    """Joint angles (mrad) of the two finest meshes of the committed study
+    (docs/fe_mesh_study.md, `fishtail-twin fe mesh-study`) for ``kind``."""
+    text = (DOCS.parent / "fe_mesh_study.md").read_text()
+    rows = []
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 8 and cells[3].startswith(kind + " "):
+            rows.append((float(cells[0]), np.array([float(v) for v in cells[4].split(",")])))
+    rows.sort(key=lambda r: r[0])
+    assert len(rows) >= 2, f"no {kind} rows in docs/fe_mesh_study.md"
+    return rows[1][1], rows[0][1]  # second finest, finest
+
+
+def _largest_joint_change(kind: str) -> float:
+    coarser, finest = _mesh_study_finest(kind)
+    return float(np.max(np.abs(finest - coarser) / np.abs(finest)))
+
+
+def test_mesh_study_tip_force_angles_converged():
+    assert _largest_joint_change("tip_force") < 0.02  # measured 1.37 % (8 -> 6 mm)
+
+
+@pytest.mark.xfail(strict=True, reason="per-joint pressure angles not mesh-converged (17 %)")
+def test_mesh_study_pressure_angles_converged():
+    coarser, finest = _mesh_study_finest("pressure")
+    assert abs(finest.sum() - coarser.sum()) / abs(finest.sum()) < 0.03  # total: 2.1 %
+    change = _largest_joint_change("pressure")
+    assert 0.10 < change < 0.25  # measured 16.9 % (theta_4, -9.09 -> -10.95 mrad)
+    assert change < 0.02  # the issue's criterion: missed
