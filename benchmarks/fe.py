@@ -69,10 +69,11 @@ def run(quick: bool = False) -> str:
         "",
         f"Threads: {fe.threads} (NGSolve TaskManager). Machine load average "
         f"{load0:.1f} at the start and {load1:.1f} at the end (2 cores, shared): the times "
-        "are upper bounds of an idle machine's. The pressure table stops where Newton fails "
-        "(the chambers' ballooning limit, docs/fe_model.md), after its step bisections. "
+        "are upper bounds of an idle machine's. The default-mesh pressure table runs to "
+        f"fe.yaml pressure_max_pa = {fe.pressure_max_pa / 1e3:g} kPa, the tail's rated "
+        "pressure below its ballooning limit (docs/fe_model.md). "
         "The coarse row is the tests' run (3 + 3 rows, pressure to 90 kPa). With --quick "
         "the default-mesh row is the committed run's own summary (docs/fe/"
-        "tables_summary.json, machine load about 8 during it), not a new measurement.",
+        "tables_summary.json, machine load 5-8 during it), not a new measurement.",
     ]
     return "\n".join(lines)
