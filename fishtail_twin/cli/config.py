@@ -24,20 +24,33 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fishtail_twin.config import CONFIG_FILES, load_config, to_params
+    from fishtail_twin.config import (
+        CONFIG_FILES,
+        SECTIONS,
+        load_config,
+        load_named_section,
+        to_params,
+    )
 
     cfg = load_config(args.config)
+    # the optional sections (fe.yaml, foxglove.yaml) are checked too when their file is there
+    optional = {
+        name: load_named_section(name, cfg.directory)
+        for name, spec in SECTIONS.items()
+        if not spec.in_twin and (Path(cfg.directory) / spec.file).exists()
+    }
     if args.write:
         for f in write_copy(cfg.directory, args.write):
             print(f"wrote {f}")
         return 0
     sections = {name: to_params(getattr(cfg, name)) for name in CONFIG_FILES}
+    sections.update({name: to_params(section) for name, section in optional.items()})
     if args.json:
         print_json({"directory": cfg.directory, **sections})
         return 0
     print(f"config OK: {cfg.directory}")
     for name, params in sections.items():
-        print(f"[{CONFIG_FILES[name][0]}]")
+        print(f"[{SECTIONS[name].file}]")
         for key, value in params.items():
             print(f"  {key}: {value}")
     return 0

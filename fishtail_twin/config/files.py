@@ -18,6 +18,7 @@ from typing import Any, TypeVar
 
 import yaml
 
+from fishtail_twin.config.fe_sections import FeConfig
 from fishtail_twin.config.schema import from_params, to_params
 from fishtail_twin.config.sections import (
     ChainConfig,
@@ -71,6 +72,7 @@ SECTIONS: dict[str, SectionFile] = {
     "recorder": SectionFile("recorder.yaml", "/fishtail/recorder", RecorderConfig),
     "swim": SectionFile("swim.yaml", "/fishtail/dynamics", SwimConfig),
     "foxglove": SectionFile("foxglove.yaml", "/fishtail/foxglove", FoxgloveConfig, False),
+    "fe": SectionFile("fe.yaml", "/fishtail/fe", FeConfig, False),
 }
 
 #: The sections of :class:`TwinConfig`: name -> (file name, node key, dataclass).
