@@ -120,6 +120,8 @@ class _FreeIntegrator(Chain):
         self.damping[3:, 3:] = chain.damping
         self.torque_coeffs = np.zeros((n, chain.torque_coeffs.shape[1]))
         self.torque_coeffs[3:] = chain.torque_coeffs
+        self.rated_pressure_pa = chain.rated_pressure_pa  # Chain.pressure_torque holds it
+        self._warned_above_rated = False
         self._fish = fish
         assert nj == n - 3
 
