@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import math
 import os
 import sys
 from collections.abc import Iterator
@@ -16,6 +17,22 @@ def add_config_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--config", metavar="DIR", default=None, help="directory of params files (msgs_config/)"
     )
+
+
+def positive(kind, least: float = 0.0):
+    """An argparse type: a finite ``kind`` (int or float) value > ``least`` (default 0)."""
+
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not (value > least and math.isfinite(value)):
+            what = f"> {least:g}" if least else "> 0"
+            raise argparse.ArgumentTypeError(f"expected a value {what}, got {text!r}")
+        return value
+
+    return parse
 
 
 def print_json(obj: Any) -> None:

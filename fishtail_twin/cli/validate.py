@@ -8,10 +8,10 @@ shows a table (or ``--json``: a list of {"case", "params", "computed", "referenc
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from typing import TYPE_CHECKING, Any
 
+from fishtail_twin.cli._common import positive
 from fishtail_twin.errors import InputError
 
 if TYPE_CHECKING:
@@ -35,44 +35,30 @@ CASE_NAMES = (
 )
 
 
-def _positive(kind, least: float = 0.0):
-    def parse(text: str):
-        try:
-            value = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-        if not (value > least and math.isfinite(value)):
-            what = f"> {least:g}" if least else "> 0"
-            raise argparse.ArgumentTypeError(f"expected a value {what}, got {text!r}")
-        return value
-
-    return parse
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("case", choices=(*CASE_NAMES, "all"), help="validation case")
-    parser.add_argument("--k", type=_positive(float), help="reduced frequency omega b / U")
+    parser.add_argument("--k", type=positive(float), help="reduced frequency omega b / U")
     parser.add_argument("--motion", choices=("heave", "pitch"), help="theodorsen motion")
     parser.add_argument("--pivot", type=float, help="pitch axis, chord fraction from the LE")
     parser.add_argument(
         "--amplitude",
-        type=_positive(float),
+        type=positive(float),
         help="heave h0/c, or pitch amplitude in rad (theodorsen --motion pitch)",
     )
     parser.add_argument(
         "--aspect-ratio",
-        type=_positive(float),
+        type=positive(float),
         help="wing span/chord, or a/b of the spheroid",
     )
     parser.add_argument(
         "--panels",
-        type=_positive(int, least=1),  # the mesh builders need at least 2
+        type=positive(int, least=1),  # the mesh builders need at least 2
         help="resolution: rings along the sphere/spheroid, or chordwise panels per side",
     )
-    parser.add_argument("--dt-per-cycle", type=_positive(int), help="time steps per cycle")
+    parser.add_argument("--dt-per-cycle", type=positive(int), help="time steps per cycle")
     parser.add_argument(
         "--thickness",
-        type=_positive(float),
+        type=positive(float),
         help="t/c of a closed NACA 00xx wing for wing/theodorsen/garrick/wagner (default: the "
         "zero-thickness lattice; theodorsen then compares with the converged 2-D section)",
     )

@@ -11,6 +11,7 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
+from fishtail_twin.config.fe_sections import TailStructureConfig
 from fishtail_twin.config.schema import Section, param, require
 
 __all__ = [
@@ -22,6 +23,9 @@ __all__ = [
     "TopicsConfig",
     "RecorderConfig",
     "FoxgloveConfig",
+    "SwimConfig",
+    "SWIM_DOFS",
+    "SWIM_FRICTION_LAWS",
     "PUMP_WAVEFORMS",
     "PUMP_MODES",
     "CHAIN_INTEGRATORS",
@@ -60,6 +64,13 @@ class RobotConfig(Section):
     silicone_youngs_modulus_pa: float = param("Pa", gt=0)
     water_density_kg_m3: float = param("kg/m^3", gt=0)
     water_kinematic_viscosity_m2_s: float = param("m^2/s", gt=0)
+    # the rigid fore body as a free body (free swimming, fishtail_twin/core/swim/body.py)
+    fore_body_mass_kg: float = param("kg", "mass of the rigid fore body", gt=0)
+    fore_body_com_x_m: float = param("m", "x of its centre of mass (on the axis)")
+    fore_body_inertia_kg_m2: float = param(
+        "kg*m^2", "its moment of inertia about +z through its centre of mass", gt=0
+    )
+    tail_structure: TailStructureConfig = param("", "chambers and layers (FE stage)")
 
     def rules(self) -> None:
         require(
@@ -77,6 +88,12 @@ class RobotConfig(Section):
             "fin_root_fairing_length_m",
             f"expected less than fin_chord_m = {self.fin_chord_m} m (the fairing is the "
             f"fin's root), got {self.fin_root_fairing_length_m}",
+        )
+        require(
+            0.0 <= self.fore_body_com_x_m <= self.fore_body_length_m,
+            "fore_body_com_x_m",
+            f"expected a point of the fore body, in [0, {self.fore_body_length_m}] m, "
+            f"got {self.fore_body_com_x_m}",
         )
 
     @property
@@ -136,6 +153,12 @@ class ChainConfig(Section):
     The pressure torque on joint i is odd in p:
     tau_i(p) = sign(p) * sum_k c[i, k] |p|^(k+1), with ``torque_poly_coeffs`` the flat,
     row-major (n_joints x torque_poly_order) array of c in N*m/Pa^(k+1).
+
+    ``rated_pressure_pa`` is the largest |p| the torque is valid to: for a chain calibrated
+    from FE tables, the top of its pressure table (a polynomial fit is not extrapolated).
+    A run whose pressure amplitude exceeds it is refused
+    (:func:`fishtail_twin.core.scenario.configure`), and a pressure beyond it at run time
+    (a controller's command) gets the torque at ``rated_pressure_pa``.
     """
 
     n_joints: int = param("1", ge=1)
@@ -143,6 +166,9 @@ class ChainConfig(Section):
     damping_nms_per_rad: tuple[float, ...] = param("N*m*s/rad", "structural damper per joint", ge=0)
     torque_poly_order: int = param("1", "order of the pressure-torque polynomial", ge=1)
     torque_poly_coeffs: tuple[float, ...] = param("N*m/Pa^k", "flat n_joints x order")
+    rated_pressure_pa: float = param(
+        "Pa", "largest |p| the pressure torque is valid to (held there beyond it)", gt=0
+    )
     dt_s: float = param("s", "fixed time step of the chain (and of the coupled twin)", gt=0)
     integrator: str = param("", "time integrator", choices=CHAIN_INTEGRATORS)
     rho_infinity: float = param("1", "spectral radius at infinity (generalized-alpha)", ge=0, le=1)
@@ -271,6 +297,8 @@ class TopicsConfig(Section):
     joint_accelerations: TopicSpec = param("", "lockstep extra: qdd (stamped array)")
     hydro_added_mass: TopicSpec = param("", "lockstep extra: M_a (stamped array)")
     run_until: TopicSpec = param("", "lockstep control: advance sim time to this (s)")
+    odom: TopicSpec = param("", "free mode: pose and twist of fish_body in world (odometry)")
+    body_state: TopicSpec = param("", "free mode, lockstep extra: body X, Y, psi and rates")
 
     def specs(self) -> list[TopicSpec]:
         """Every topic of the file, in the file's order."""
@@ -315,3 +343,49 @@ class FoxgloveConfig(Section):
     def rules(self) -> None:
         require(bool(self.host), "host", "expected an interface address, got ''")
         require(self.port <= 65535, "port", f"expected a port in 0..65535, got {self.port}")
+
+
+# --------------------------------------------------------------------------- free swimming
+SWIM_DOFS = ("surge", "sway", "yaw")
+SWIM_FRICTION_LAWS = ("blasius", "ittc57")
+
+
+@dataclass(frozen=True)
+class SwimConfig(Section):
+    """Free swimming (``swim.yaml``): the fish's rigid-body DOFs, viscous drag and the
+    run's guards; see :mod:`fishtail_twin.core.swim` and docs/free_swimming.md.
+
+    Drag, body frame: surge F_x = -1/2 rho S_wet (1 + k) C_F(Re) |u| u, Re = |u| L / nu
+    (L the fish's length, S_wet its wetted area), C_F from ``friction_law``; sway and yaw
+    by the cross-flow principle, f_y(x) = -1/2 rho C_D h(x) |v + r x| (v + r x) per length.
+    The mass and inertia of the fore body are in ``robot.yaml`` (``fore_body_*``).
+    """
+
+    body_dofs: tuple[str, ...] = param(
+        "", "free rigid-body DOFs (world x = surge, y = sway, heading = yaw)", choices=SWIM_DOFS
+    )
+    initial_speed_m_s: float = param("m/s", "surge speed at t = 0 (0 = from rest)", ge=0)
+    release_time_s: float = param(
+        "s", "surge held (towed at initial_speed_m_s) until this time, then free", ge=0
+    )
+    friction_law: str = param(
+        "",
+        "blasius: laminar 1.328/sqrt(Re); ittc57: 0.075/(log10 Re - 2)^2",
+        choices=SWIM_FRICTION_LAWS,
+    )
+    friction_min_reynolds: float = param(
+        "1", "C_F is held at its value at this Re below it (flat-plate laws' floor)", gt=0
+    )
+    form_factor: float = param("1", "1 + k: form drag as a factor on skin friction", ge=1)
+    cross_flow_drag_coefficient: float = param(
+        "1", "C_D of the sections in cross flow (sway, yaw), on the lateral area", ge=0
+    )
+    max_speed_m_s: float = param("m/s", "a run stops (diverged) beyond this body speed", gt=0)
+    max_yaw_rate_rad_s: float = param("rad/s", "a run stops (diverged) beyond this yaw rate", gt=0)
+
+    def rules(self) -> None:
+        require(
+            len(set(self.body_dofs)) == len(self.body_dofs),
+            "body_dofs",
+            f"expected each DOF once, got {list(self.body_dofs)}",
+        )

@@ -23,6 +23,10 @@ publishes, all stamped with that state's sim time:
   (force.x = thrust N, force.y = side force N, torque.z = yaw moment about the body origin
   N*m). Once it is out, every message of that step is (the launcher relies on it).
 
+A free fish (the dynamics node's ``mode: free``; its ``joint_accelerations`` have 3 + N
+components) is solved with the body's motion: :mod:`fishtail_twin.ros.free_swim` pairs
+``dynamics/body_state`` with the joint messages and answers in the 3 + N coordinates.
+
 The model is chosen by ``model`` in ``hydro.yaml``: ``panel`` (the panel method) or
 ``standin`` (the strip-theory stand-in, :mod:`fishtail_twin.core.hydro.standin`).
 """
@@ -41,10 +45,11 @@ from visualization_msgs.msg import MarkerArray
 
 from fishtail_twin.config import HydroConfig, RobotConfig, TopicsConfig, TwinConfig, load_config
 from fishtail_twin.core.chain import Chain, ChainState
-from fishtail_twin.core.hydro.loads import HydroModel
+from fishtail_twin.core.hydro.loads import HydroLoads, HydroModel
 from fishtail_twin.core.kinematics import LinkKinematics
 from fishtail_twin.core.scenario import make_water
 from fishtail_twin.ros import convert, prebuilt, topics
+from fishtail_twin.ros.free_swim import FreeWater
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.spin import run_node
 from fishtail_twin.ros.splits import Splits
@@ -101,6 +106,7 @@ class HydroNode(Node):
             for i in range(robot.n_links)
         ]
         self._pub_markers = topics.publisher(self, t.hydro_markers)
+        self._answer = (self._pub_added, self._pub_torques)
         n = robot.n_links
         self._out_added = prebuilt.StampedArrayOut((n + 1, n), ["row", "col"])
         self._out_torques = prebuilt.JointStateOut(n)
@@ -108,6 +114,7 @@ class HydroNode(Node):
         self._out_wrench = prebuilt.WrenchOut()
         topics.subscription(self, t.joint_states, self._on_joint_states)
         topics.subscription(self, t.joint_accelerations, self._on_qdd)
+        self.free = FreeWater(self, cfg, self._try_solve)  # used if the fish is free
 
     def _on_joint_states(self, msg: JointState) -> None:
         with self.splits.section("callback"):
@@ -129,26 +136,39 @@ class HydroNode(Node):
     def _try_solve(self, ns: int) -> None:
         if ns not in self._q or ns not in self._qdd:
             return
+        free = self.free.is_free(self._qdd[ns][1])
+        if free and not self.free.ready(ns):
+            return
         (q, qd), (t, qdd) = self._q.pop(ns), self._qdd.pop(ns)
         self._done_ns = ns
         for pending in (self._q, self._qdd):  # drop older unpaired replays
             for old in [k for k in pending if k <= ns]:
                 del pending[old]
         sp = self.splits
-        with sp.section("physics"):
-            state = ChainState(t, q, qd, qdd, qdd.copy(), np.zeros_like(q))
-            kin = self.chain.kinematics(state)
-            with self.step_timer:
-                loads = self.water.step(kin)
+        if free:
+            with self.step_timer, sp.section("physics"):
+                kin, swim_loads = self.free.solve(ns, t, q, qd, qdd)
+            self.water = self.free.water
+            loads: HydroLoads = swim_loads
+            with sp.section("build"):
+                answer = tuple(self.free.answer_msgs(ns, t, swim_loads))
+        else:
+            with sp.section("physics"):
+                state = ChainState(t, q, qd, qdd, qdd.copy(), np.zeros_like(q))
+                kin = self.chain.kinematics(state)
+                with self.step_timer:
+                    loads = self.water.step(kin)
+            a = loads.added_mass_acceleration if loads.added_mass_acceleration is not None else qdd
+            with sp.section("build"):
+                answer = (
+                    self._out_added.fill(t, loads.added_mass, a),
+                    self._out_torques.fill(ns, effort=loads.joint_torques),
+                )
         sp.step()
         self.steps += 1
-        a = loads.added_mass_acceleration if loads.added_mass_acceleration is not None else qdd
-        with sp.section("build"):
-            added = self._out_added.fill(t, loads.added_mass, a)
-            torques = self._out_torques.fill(ns, effort=loads.joint_torques)
         with sp.section("publish"):
-            self._pub_added.publish(added)
-            self._pub_torques.publish(torques)
+            for msg, pub in zip(answer, self._answer, strict=True):
+                pub.publish(msg)
         for i, (pub, out) in enumerate(zip(self._pub_links, self._out_links, strict=True)):
             if topics.wanted(pub):  # link wrenches and markers are not handshake topics
                 with sp.section("build"):

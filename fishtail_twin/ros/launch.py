@@ -71,6 +71,7 @@ class TwinLaunch:
             port 0: any free port).
         domain_id: ROS_DOMAIN_ID for every process (default: the environment's).
         node_args: extra ROS arguments per node name, e.g. ``{"pump": ["-p", "x:=1.0"]}``.
+        free: free swimming (the dynamics node's ``mode: free``, odometry on ``odom``).
         collect: topic names whose raw payloads are kept in ``result.messages``.
         log_dir: where the node logs go (default: a new directory under ROS_LOG_DIR or
             ~/.ros/log; the newest 5 such are kept, see :mod:`.launch_logs`).
@@ -95,6 +96,7 @@ class TwinLaunch:
         foxglove_port: int | None = None,
         domain_id: int | None = None,
         node_args: dict[str, Sequence[str]] | None = None,
+        free: bool = False,
         collect: Sequence[str] = (),
         log_dir: str | os.PathLike | None = None,
         startup_timeout_s: float = 30.0,
@@ -119,6 +121,14 @@ class TwinLaunch:
         ]
         self.domain_id = domain_id
         self.node_args = {k: list(v) for k, v in (node_args or {}).items()}
+        self.free = free  # free swimming: the dynamics node's mode: free
+        if free and self.cfg.hydro.free_stream_speed_m_s != 0.0:
+            raise InputError(
+                "--free needs hydro.yaml free_stream_speed_m_s = 0 (the fish's own motion is "
+                f"the flow), got {self.cfg.hydro.free_stream_speed_m_s:g} m/s"
+            )
+        if free:
+            self.node_args.setdefault("dynamics", []).extend(["-p", "mode:=free"])
         self.collect = list(collect)
         # Under ROS_LOG_DIR (else ~/.ros/log), the newest 5 launches kept (launch_logs.py).
         self._logs = LaunchLogs(log_dir)
@@ -252,7 +262,9 @@ class TwinLaunch:
     def _make_launcher_node(self) -> None:
         from fishtail_twin.ros.launch_graph import LauncherNode
 
-        self._node = LauncherNode(self.cfg, self.collect, self.result.messages, context=self._ctx)
+        self._node = LauncherNode(
+            self.cfg, self.collect, self.result.messages, self.free, context=self._ctx
+        )
         self._executor.add_node(self._node)
 
     def _wait_for_graph(self, deadline: float) -> None:
@@ -485,7 +497,7 @@ class TwinLaunch:
 
             complete = self.result.ok and not self.result.interrupted
             steps = self.result.steps if complete else None
-            self.result.recording = recording_summary(record, self.cfg, steps)
+            self.result.recording = recording_summary(record, self.cfg, steps, self.free)
         for name, st in self.result.nodes.items():
             if st.log and st.physics_calls is None:
                 read_back(self.result, name, "".join(log_tail(st.log, 50)))
