@@ -88,6 +88,12 @@ def newton(
                 f"chain {name} diverged at t = {t1:.6f} s (singular Newton Jacobian; "
                 "loads too large or dt too long)"
             ) from None
+        if dq_dx * float(np.max(np.abs(dx))) <= _NEWTON_TOL_RAD:
+            # Converged with the full step: the residual there is not needed (this is
+            # the line search's lam = 1 outcome whenever the residual can still drop;
+            # at rounding level, where it cannot, backtracking would only shrink a step
+            # that is below the tolerance already).
+            return x + dx
         norm0 = float(np.linalg.norm(r))
         lam = 1.0
         while True:
