@@ -26,6 +26,10 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from fishtail_twin.core.hydro.profile import Label
 
 __all__ = ["offline_sections", "profile_twin", "offline_run", "in_tree"]
 
@@ -51,10 +55,10 @@ _SECTIONS = [
 PANEL = _SECTIONS[0][2]
 
 
-def offline_sections() -> list[tuple[object, str, str]]:
+def offline_sections() -> list[tuple[object, str, Label]]:
     """(owner, attribute, label) of the sections of an offline step that exist in the
     imported version of the package."""
-    out: list[tuple[object, str, str]] = []
+    out: list[tuple[object, str, Label]] = []
     for module, dotted, label in _SECTIONS:
         owner: object
         try:
@@ -126,7 +130,7 @@ def offline_run(cycles: float = 10.0, threads: int = 1) -> dict:
         "wall_s": wall,
         "steps": res.stats["steps"],
         "sim_s": res.stats["steps"] * cfg.chain.dt_s,
-        "stats": {k: float(v) for k, v in res.stats.items()},
+        "stats": dict(res.stats),
         "thrust_n": res.record.thrust_n,
         "tip_y_m": res.record.tip_y_m,
     }

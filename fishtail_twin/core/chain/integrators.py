@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from fishtail_twin.core.chain import _kernels
 from fishtail_twin.errors import SimulationError
 
 if TYPE_CHECKING:
@@ -77,40 +78,39 @@ def newton(
     """
     x = x0.copy()
     r, jac = system(x)
-    dx = np.zeros(chain.n)
+    dx_max = 0.0
     for _ in range(_NEWTON_MAX_ITER):
-        if not (np.all(np.isfinite(r)) and np.all(np.isfinite(jac))):
+        dx, dx_max, status = _kernels.newton_direction(jac, r)
+        if status == _kernels.NON_FINITE:
             raise SimulationError(f"chain {name} became non-finite at t = {t1:.6f} s (Newton)")
-        try:
-            dx = np.linalg.solve(jac, -r)
-        except np.linalg.LinAlgError:
+        if status == _kernels.SINGULAR:
             raise SimulationError(
                 f"chain {name} diverged at t = {t1:.6f} s (singular Newton Jacobian; "
                 "loads too large or dt too long)"
-            ) from None
-        if dq_dx * float(np.max(np.abs(dx))) <= _NEWTON_TOL_RAD:
+            )
+        if dq_dx * dx_max <= _NEWTON_TOL_RAD:
             # Converged with the full step: the residual there is not needed (this is
             # the line search's lam = 1 outcome whenever the residual can still drop;
             # at rounding level, where it cannot, backtracking would only shrink a step
             # that is below the tolerance already).
             return x + dx
-        norm0 = float(np.linalg.norm(r))
+        norm0 = math.sqrt(float(r @ r))
         lam = 1.0
         while True:
             trial = x + lam * dx
             r_trial, jac_trial = system(trial)
-            norm = float(np.linalg.norm(r_trial))
+            norm = math.sqrt(float(r_trial @ r_trial))
             if (math.isfinite(norm) and norm <= (1.0 - 1e-4 * lam) * norm0) or lam < 1e-3:
                 break
             lam *= 0.5
-        if not np.all(np.isfinite(trial)):
+        if not np.isfinite(trial).all():
             raise SimulationError(f"chain {name} became non-finite at t = {t1:.6f} s (Newton)")
         x, r, jac = trial, r_trial, jac_trial
-        if dq_dx * lam * float(np.max(np.abs(dx))) <= _NEWTON_TOL_RAD:
+        if dq_dx * lam * dx_max <= _NEWTON_TOL_RAD:
             return x
     raise SimulationError(
         f"chain step did not converge at t = {t1:.6f} s (last joint-angle increment "
-        f"{dq_dx * float(np.max(np.abs(dx))):.3g} rad); reduce dt"
+        f"{dq_dx * dx_max:.3g} rad); reduce dt"
     )
 
 
@@ -126,12 +126,18 @@ def generalized_alpha_step(
     aux_gain = (1.0 - af) / (1.0 - am)
     cq, cv = h * h * beta * aux_gain, h * gamma * aux_gain  # dq1/dx, dv1/dx
     k, d = chain.stiffness, chain.damping
+    compiled = chain.compiled_terms()
 
     def unpack(x):
         aux1 = aux_const + aux_gain * x
         return q_pred + h * h * beta * aux1, v_pred + h * gamma * aux1, aux1
 
     def system(x):
+        if compiled is not None:  # the same residual and tangent, in one compiled call
+            return _kernels.alpha_residual(
+                x, q_pred, v_pred, aux_const, aux_gain, h * h * beta, h * gamma,
+                *compiled, k, d, m_a, force,
+            )  # fmt: skip
         q1, v1, _ = unpack(x)
         m, g, g_q, g_v = chain.dynamics_terms(q1, v1, x)
         r = m_a @ x + g + k @ q1 + d @ v1 - force

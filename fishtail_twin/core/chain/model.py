@@ -54,6 +54,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fishtail_twin.config import ChainConfig, RobotConfig
+from fishtail_twin.core.chain import _kernels
 from fishtail_twin.core.chain.inertia import LinkInertia, bar_mid_thickness, link_inertia
 from fishtail_twin.core.chain.integrators import generalized_alpha_step, midpoint_step
 from fishtail_twin.core.kinematics import LinkKinematics
@@ -272,29 +273,31 @@ class Chain:
         y_phi = T y and w = T qd: (M_phi y_phi)_j = sum_k C_c,jk y_k + I_j y_j and
         h_phi,j = sum_k C_s,jk w_k^2, so d/dphi_l gives
         delta_jl sum_k (-C_s,jk y_k + C_c,jk w_k^2) + C_s,jl y_l - C_c,jl w_l^2, and
-        dh_phi/dw_l = 2 C_s,jl w_l; joint coordinates follow by T^T (.) T.
+        dh_phi/dw_l = 2 C_s,jl w_l; joint coordinates follow by T^T (.) T. Evaluated by
+        the compiled :func:`._kernels.dynamics_terms`.
 
         Returns:
             (M (n, n), g (n,), dg/dq (n, n), dg/dqd (n, n)).
         """
-        t = self._t
-        phi = t @ q
-        w = t @ qd
-        y_phi = t @ y
-        diff = phi[:, None] - phi[None, :]
-        cc = self._c * np.cos(diff)
-        cs = self._c * np.sin(diff)
-        m_phi = cc + np.diag(self.inertia.inertia_com)
-        w2 = w * w
-        g_phi = m_phi @ y_phi + cs @ w2
-        d_phi = cs * y_phi[None, :] - cc * w2[None, :]
-        d_phi[np.diag_indices(self.n)] += -cs @ y_phi + cc @ w2
-        return (
-            t.T @ m_phi @ t,
-            t.T @ g_phi,
-            t.T @ d_phi @ t,
-            t.T @ (2.0 * cs * w[None, :]) @ t,
+        n = self.n
+        out = np.empty((n, n)), np.empty(n), np.empty((n, n)), np.empty((n, n))
+        _kernels.dynamics_terms(
+            self._c,
+            self.inertia.inertia_com,
+            np.asarray(q, dtype=float),
+            np.asarray(qd, dtype=float),
+            np.asarray(y, dtype=float),
+            *out,
         )
+        return out
+
+    def compiled_terms(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """(C, I_com): the arrays of the compiled model terms
+        (:func:`.integrators.generalized_alpha_step` uses them), or None for a subclass
+        that brings its own :meth:`dynamics_terms` (which the integrators then call)."""
+        if type(self).dynamics_terms is not Chain.dynamics_terms:
+            return None
+        return self._c, self.inertia.inertia_com
 
     # ------------------------------------------------------------------ kinematics
     def joint_positions(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
