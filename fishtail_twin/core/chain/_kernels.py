@@ -6,7 +6,9 @@ one. The formulas are those of :meth:`fishtail_twin.core.chain.model.Chain.dynam
 (its docstring has the derivation) and of
 :func:`fishtail_twin.core.chain.integrators.generalized_alpha_step`; with T the
 lower-triangular matrix of ones (phi = T q), T^T A T and T^T v are sums over the trailing
-rows and columns, computed here as running sums. SI units throughout.
+rows and columns, computed here as running sums. :func:`link_kinematics` is the
+recursion of :meth:`~fishtail_twin.core.chain.model.Chain.kinematics` (its docstring). SI
+units throughout.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["dynamics_terms", "alpha_residual", "solve", "newton_direction"]
+__all__ = ["dynamics_terms", "alpha_residual", "solve", "newton_direction", "link_kinematics"]
 
 #: :func:`newton_direction` status: a direction, a non-finite residual or tangent, a
 #: singular tangent
@@ -174,3 +176,38 @@ def newton_direction(jac, r):
         elif a > big:
             big = a
     return dx, big, OK
+
+
+@njit(cache=True)
+def link_kinematics(lengths, arm, q, qd, qdd):
+    """Absolute angles, rates and accelerations of the links, (n,) each (rad, rad/s,
+    rad/s^2); the joints' positions, velocities and accelerations, (n + 1, 2) each (m, m/s,
+    m/s^2; row n is the end of bar n); the point at ``arm`` (m) along the last link from
+    its joint, and its velocity, (2,) each. Joint i+1 = joint i - L_i u(phi_i), with
+    u = (cos, sin) and u' = (-sin, cos); the sums run in the order of ``np.cumsum``.
+    """
+    n = q.shape[0]
+    phi, w, al = np.cumsum(q), np.cumsum(qd), np.cumsum(qdd)
+    r = np.zeros((n + 1, 2))
+    vel = np.zeros((n + 1, 2))
+    acc = np.zeros((n + 1, 2))
+    sums = np.zeros(6)
+    for i in range(n):
+        c, s = math.cos(phi[i]), math.sin(phi[i])
+        length_w = lengths[i] * w[i]
+        w2 = w[i] * w[i]
+        sums[0] += lengths[i] * c
+        sums[1] += lengths[i] * s
+        sums[2] += length_w * -s
+        sums[3] += length_w * c
+        sums[4] += lengths[i] * (al[i] * -s - w2 * c)
+        sums[5] += lengths[i] * (al[i] * c - w2 * s)
+        for k in range(2):
+            r[i + 1, k] = -sums[k]
+            vel[i + 1, k] = -sums[2 + k]
+            acc[i + 1, k] = -sums[4 + k]
+    c, s = math.cos(phi[n - 1]), math.sin(phi[n - 1])
+    arm_w = arm * w[n - 1]
+    tip = np.array([r[n - 1, 0] - arm * c, r[n - 1, 1] - arm * s])
+    tip_vel = np.array([vel[n - 1, 0] - arm_w * -s, vel[n - 1, 1] - arm_w * c])
+    return phi, w, al, r, vel, acc, tip, tip_vel

@@ -86,14 +86,6 @@ class ChainState:
     force: np.ndarray
 
 
-def _unit(phi: np.ndarray) -> np.ndarray:
-    return np.stack([np.cos(phi), np.sin(phi)], axis=-1)
-
-
-def _unit_deriv(phi: np.ndarray) -> np.ndarray:
-    return np.stack([-np.sin(phi), np.cos(phi)], axis=-1)
-
-
 def _finite(name: str, value, shape: tuple[int, ...], error=InputError) -> np.ndarray:
     """``value`` as a float array of ``shape``, or ``error`` naming ``name``."""
     try:
@@ -102,7 +94,7 @@ def _finite(name: str, value, shape: tuple[int, ...], error=InputError) -> np.nd
         raise error(f"{name}: expected numbers of shape {shape}, got {value!r}") from None
     if arr.shape != shape:
         raise error(f"{name}: expected shape {shape}, got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():
         raise error(f"{name}: expected finite values, got {arr.tolist()}")
     return arr
 
@@ -260,7 +252,7 @@ class Chain:
             else:
                 q1, v1, a1, aux1 = generalized_alpha_step(self, state, force, m_a, h, t1)
         for name, v in (("q", q1), ("qd", v1), ("qdd", a1)):
-            if not np.all(np.isfinite(v)):
+            if not np.isfinite(v).all():
                 raise SimulationError(f"chain {name} became non-finite at t = {t1:.6f} s")
         return ChainState(t1, q1, v1, a1, aux1, force)
 
@@ -303,29 +295,22 @@ class Chain:
     def joint_positions(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Absolute link angles phi (n,), rad, and the joint positions (n + 1, 2), m, body
         frame; row i is joint i (origin of link i), the last row the end of bar N."""
-        phi = np.cumsum(q)
-        r = np.zeros((self.n + 1, 2))
-        r[1:] = -np.cumsum(self.lengths[:, None] * _unit(phi), axis=0)
+        z = np.zeros(self.n)
+        phi, _, _, r, _, _, _, _ = self._links(np.asarray(q, dtype=float), z, z)
         return phi, r
+
+    def _links(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> tuple:
+        arm = self.lengths[-1] + self.robot.fin_chord_m
+        return _kernels.link_kinematics(self.lengths, arm, q, qd, qdd)
 
     def kinematics(self, state: ChainState) -> LinkKinematics:
         """Poses, velocities and accelerations of every link and of the fin tip.
 
         Joint i+1 = joint i - L_i u(phi_i); its velocity and acceleration are the time
-        derivatives, -L_i omega_i u'(phi_i) and -L_i (alpha_i u'(phi_i) - omega_i^2 u(phi_i)).
+        derivatives, -L_i omega_i u'(phi_i) and -L_i (alpha_i u'(phi_i) - omega_i^2 u(phi_i))
+        (compiled: :func:`._kernels.link_kinematics`).
         """
-        phi, r = self.joint_positions(state.q)
-        w = np.cumsum(state.qd)
-        al = np.cumsum(state.qdd)
-        u, du = _unit(phi), _unit_deriv(phi)
-        lv = self.lengths[:, None]
-        vel = np.zeros((self.n + 1, 2))
-        acc = np.zeros((self.n + 1, 2))
-        vel[1:] = -np.cumsum(lv * w[:, None] * du, axis=0)
-        acc[1:] = -np.cumsum(lv * (al[:, None] * du - (w * w)[:, None] * u), axis=0)
-        arm = self.lengths[-1] + self.robot.fin_chord_m
-        tip = r[-2] - arm * u[-1]
-        tip_vel = vel[-2] - arm * w[-1] * du[-1]
+        phi, w, al, r, vel, acc, tip, tip_vel = self._links(state.q, state.qd, state.qdd)
         return LinkKinematics(
             t=state.t,
             q=state.q.copy(),
