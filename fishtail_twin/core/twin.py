@@ -52,6 +52,7 @@ from fishtail_twin.config import TwinConfig
 from fishtail_twin.core.chain import Chain, ChainState
 from fishtail_twin.core.cycles import whole_cycles
 from fishtail_twin.core.hydro.loads import HydroLoads, HydroModel
+from fishtail_twin.core.kinematics import LinkKinematics
 from fishtail_twin.core.pump import Pump, PumpState
 from fishtail_twin.errors import SimulationError
 
@@ -207,6 +208,7 @@ class Twin:
         self.max_subiterations = max_subiterations
         self._pump = Pump(cfg.pump)
         self.state = TwinState(0, self._pump.state, self.chain.initial_state(0.0), None, water)
+        self._kin: tuple[ChainState, LinkKinematics] | None = None
 
     # ------------------------------------------------------------------ state
     @property
@@ -238,7 +240,7 @@ class Twin:
         water = s.water
         loads = s.loads
         if water is not None and loads is None:
-            loads = water.step(self.chain.kinematics(s.chain))
+            loads = water.step(self._kinematics(s.chain))
             _check_loads(loads, self.t)
         if self.coupling == "strong" and water is not None and loads is not None:
             chain1, water, loads1 = self._strong_step(s.chain, p1, water, loads)
@@ -250,10 +252,17 @@ class Twin:
             _check_chain(chain1, t1)
             loads1 = None
             if water is not None:
-                loads1 = water.step(self.chain.kinematics(chain1))
+                loads1 = water.step(self._kinematics(chain1))
                 _check_loads(loads1, t1)
         self.state = TwinState(k1, pump.state, chain1, loads1, water, memory)
         return self.state
+
+    def _kinematics(self, state: ChainState) -> LinkKinematics:
+        """``chain.kinematics(state)``, computed once per state: the water's input at a
+        step's end and the record's tip after it are the same."""
+        if self._kin is None or self._kin[0] is not state:
+            self._kin = (state, self.chain.kinematics(state))
+        return self._kin[1]
 
     def _strong_step(self, chain0: ChainState, p1: float, water: HydroModel, loads0: HydroLoads):
         """Implicit (strongly coupled) step: the loads at t_{k+1} drive the step to t_{k+1}.
@@ -304,7 +313,7 @@ class Twin:
         n = int(round(duration_s / self.dt))
         for _ in range(n):
             s = self.step()
-            kin = self.chain.kinematics(s.chain)
+            kin = self._kinematics(s.chain)
             rec.t.append(self.t)
             rec.pressure_pa.append(s.pump.pressure_pa)
             rec.q.append(s.chain.q.copy())
@@ -320,6 +329,10 @@ class Twin:
 
 
 def _check_chain(state: ChainState, t: float) -> None:
+    # one test for the usual case (NaN fails it too), the messages below otherwise
+    q_max = float(np.abs(state.q).max())
+    if q_max <= math.pi and np.isfinite(state.qd).all() and np.isfinite(state.qdd).all():
+        return
     for name in ("q", "qd", "qdd"):
         v = getattr(state, name)
         if not np.all(np.isfinite(v)):
@@ -332,8 +345,8 @@ def _check_chain(state: ChainState, t: float) -> None:
 
 def _check_loads(loads: HydroLoads, t: float) -> None:
     for name in ("joint_torques", "added_mass", "force", "moment"):
-        v = np.asarray(getattr(loads, name))
-        if not np.all(np.isfinite(v)):
+        v = getattr(loads, name)
+        if not np.isfinite(v).all():
             raise SimulationError(f"hydro {name} became non-finite at t = {t:.6f} s")
 
 
