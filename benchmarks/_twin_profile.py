@@ -89,9 +89,10 @@ def profile_twin(steps: int = 100, warm: int = 60, threads: int = 1) -> dict:
     """Profile the default coupled twin's offline steps after ``warm`` untimed ones.
 
     The steps are taken one at a time through :meth:`Twin.run` (so the record is in).
-    First ``steps`` steps unprofiled (their thread CPU time per step, ``"cpu"``), then
-    ``steps`` profiled ones (``"steps"``: per-step {section: thread CPU s}; the wrappers
-    add their own cost, which the unprofiled ``"cpu"`` does not have).
+    First ``steps`` steps with only the panel step wrapped (one wrapper a step): their
+    thread CPU time per step, ``"cpu"``, and the panel step's, ``"panel_cpu"``. Then
+    ``steps`` steps with every section wrapped (``"steps"``: per-step {section: thread
+    CPU s}; the wrappers add their own cost, about 2 us a call).
     """
     from fishtail_twin.core.hydro.profile import StepProfile
 
@@ -99,16 +100,20 @@ def profile_twin(steps: int = 100, warm: int = 60, threads: int = 1) -> dict:
     dt = twin.dt
     twin.run(warm * dt)
     cpu = []
-    for _ in range(steps):
-        c0 = time.thread_time()
-        twin.run(dt)
-        cpu.append(time.thread_time() - c0)
+    panel = StepProfile([s for s in offline_sections() if s[2] == PANEL])
+    with panel:
+        for _ in range(steps):
+            c0 = time.thread_time()
+            twin.run(dt)
+            cpu.append(time.thread_time() - c0)
+            panel.end_step()
     prof = StepProfile(offline_sections())
     with prof:
         for _ in range(steps):
             twin.run(dt)
             prof.end_step()
-    return {"steps": prof.steps, "cpu": cpu}
+    panel_cpu = [st.get(PANEL, 0.0) for st in panel.steps]
+    return {"steps": prof.steps, "cpu": cpu, "panel_cpu": panel_cpu}
 
 
 def offline_run(cycles: float = 10.0, threads: int = 1) -> dict:

@@ -15,7 +15,7 @@ NAME = "twin"
 
 #: main before the chain's Newton step was compiled (issue 10, after the panel step's
 #: work): the "before" of the profile and of the real-time factor
-BASELINE = "3c1fdb5"
+BASELINE = "d42be56"
 
 
 def _timed(cfg, cycles: int) -> tuple[float, float, float, float]:
@@ -64,11 +64,12 @@ def _profile_lines(profiles: dict, have_base: bool) -> list[str]:
         labels = {k for st in per_step for k in st}
         out = {k: 1e3 * float(np.median([st.get(k, 0.0) for st in per_step])) for k in labels}
         rest = [sum(v for k, v in st.items() if k != PANEL) for st in per_step]
-        cpu = [c for r in profiles[name] for c in r["cpu"]]
-        return out, 1e3 * float(np.median(rest)), 1e3 * float(np.median(cpu))
+        cpu = np.array([c for r in profiles[name] for c in r["cpu"]])
+        panel = np.array([c for r in profiles[name] for c in r["panel_cpu"]])
+        return out, [1e3 * float(np.median(x)) for x in (rest, cpu, cpu - panel)]
 
-    after, rest_a, step_a = medians("after")
-    before, rest_b, step_b = medians("before") if have_base else ({}, None, None)
+    after, (rest_a, step_a, bare_a) = medians("after")
+    before, (rest_b, step_b, bare_b) = medians("before") if have_base else ({}, (None, None, None))
     order = sorted(set(after) | set(before), key=lambda k: -before.get(k, after.get(k, 0.0)))
     lines = [
         "**Where an offline step goes** (the default coupled twin at 300 kPa, hydro.threads "
@@ -91,9 +92,11 @@ def _profile_lines(profiles: dict, have_base: bool) -> list[str]:
     for k in order:
         lines.append(row(k, before.get(k), after.get(k, 0.0)))
     lines += [
-        row("**all but the panel step** (median of the per-step sums)", rest_b, rest_a),
-        row("**the whole step, not profiled** (median; the wrappers cost the rows above "
-            "about 2 us a call)", step_b, step_a),
+        row("**all but the panel step**, the sum of the rows above (median; the "
+            "wrappers add about 2 us a call)", rest_b, rest_a),
+        row("**all but the panel step**, steps with only the panel step wrapped: the "
+            "step's CPU time less the panel step's (median)", bare_b, bare_a),
+        row("**the whole step**, the same steps (median)", step_b, step_a),
         "",
     ]  # fmt: skip
     return lines

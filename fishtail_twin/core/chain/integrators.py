@@ -23,7 +23,11 @@ Time integration, fixed step h (``ChainConfig.integrator``):
 
 Both solve their implicit equation by Newton's method with the analytic tangent
 (:meth:`Chain.dynamics_terms`) and a backtracking line search, to a joint-angle increment below
-``_NEWTON_TOL_RAD``. Measured (tests/core/test_chain.py): order 2.0 for both as dt is
+``_NEWTON_TOL_RAD``; a Newton step that is below it already is taken without evaluating the
+residual again (from the previous step's acceleration, 3 residuals a coupled step). For the
+chain's own model terms the generalized-alpha residual and its tangent are one compiled call
+(:mod:`._kernels`); a subclass with its own ``dynamics_terms`` (the free fish) gets the same
+residual built on them. Measured (tests/core/test_chain.py): order 2.0 for both as dt is
 halved; driven from rest at 300 kPa, 1 Hz, the tip amplitude at dt = 20 ms is within 0.1 %
 of dt = 1 ms. Limitation: a start that puts a large amplitude into the highest mode
 (~100 Hz in air, e.g. q0 = (0.3, -0.2, 0.25, 0.4) rad released from rest, default damping)
