@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import importlib
 import json
+import operator
 import os
 import subprocess
 import sys
@@ -60,15 +61,13 @@ def offline_sections() -> list[tuple[object, str, Label]]:
     imported version of the package."""
     out: list[tuple[object, str, Label]] = []
     for module, dotted, label in _SECTIONS:
-        owner: object
+        path, _, attr = dotted.rpartition(".")
         try:
             owner = importlib.import_module(f"fishtail_twin.core.{module}")
-        except ImportError:
+            owner = operator.attrgetter(path)(owner) if path else owner
+        except (ImportError, AttributeError):
             continue
-        *path, attr = dotted.split(".")
-        for name in path:
-            owner = getattr(owner, name, None)
-        if owner is not None and hasattr(owner, attr):
+        if hasattr(owner, attr):
             out.append((owner, attr, label))
     return out
 
