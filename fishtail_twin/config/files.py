@@ -18,6 +18,7 @@ from typing import Any, TypeVar
 
 import yaml
 
+from fishtail_twin.config.fe_sections import FeConfig
 from fishtail_twin.config.schema import from_params, to_params
 from fishtail_twin.config.sections import (
     ChainConfig,
@@ -26,6 +27,7 @@ from fishtail_twin.config.sections import (
     PumpConfig,
     RecorderConfig,
     RobotConfig,
+    SwimConfig,
     TopicsConfig,
 )
 from fishtail_twin.errors import ConfigError, InputError
@@ -68,7 +70,9 @@ SECTIONS: dict[str, SectionFile] = {
     "hydro": SectionFile("hydro.yaml", "/fishtail/hydro", HydroConfig),
     "topics": SectionFile("topics.yaml", "/**", TopicsConfig),
     "recorder": SectionFile("recorder.yaml", "/fishtail/recorder", RecorderConfig),
+    "swim": SectionFile("swim.yaml", "/fishtail/dynamics", SwimConfig),
     "foxglove": SectionFile("foxglove.yaml", "/fishtail/foxglove", FoxgloveConfig, False),
+    "fe": SectionFile("fe.yaml", "/fishtail/fe", FeConfig, False),
 }
 
 #: The sections of :class:`TwinConfig`: name -> (file name, node key, dataclass).
@@ -87,6 +91,7 @@ class TwinConfig:
     hydro: HydroConfig
     topics: TopicsConfig
     recorder: RecorderConfig
+    swim: SwimConfig
     directory: str = ""
 
     def __post_init__(self) -> None:
