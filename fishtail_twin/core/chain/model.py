@@ -57,6 +57,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fishtail_twin.config import ChainConfig, RobotConfig
+from fishtail_twin.core.chain import _kernels
 from fishtail_twin.core.chain.inertia import LinkInertia, bar_mid_thickness, link_inertia
 from fishtail_twin.core.chain.integrators import generalized_alpha_step, midpoint_step
 from fishtail_twin.core.kinematics import LinkKinematics
@@ -90,14 +91,6 @@ class ChainState:
     force: np.ndarray
 
 
-def _unit(phi: np.ndarray) -> np.ndarray:
-    return np.stack([np.cos(phi), np.sin(phi)], axis=-1)
-
-
-def _unit_deriv(phi: np.ndarray) -> np.ndarray:
-    return np.stack([-np.sin(phi), np.cos(phi)], axis=-1)
-
-
 def _finite(name: str, value, shape: tuple[int, ...], error=InputError) -> np.ndarray:
     """``value`` as a float array of ``shape``, or ``error`` naming ``name``."""
     try:
@@ -106,7 +99,7 @@ def _finite(name: str, value, shape: tuple[int, ...], error=InputError) -> np.nd
         raise error(f"{name}: expected numbers of shape {shape}, got {value!r}") from None
     if arr.shape != shape:
         raise error(f"{name}: expected shape {shape}, got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():
         raise error(f"{name}: expected finite values, got {arr.tolist()}")
     return arr
 
@@ -281,7 +274,7 @@ class Chain:
             else:
                 q1, v1, a1, aux1 = generalized_alpha_step(self, state, force, m_a, h, t1)
         for name, v in (("q", q1), ("qd", v1), ("qdd", a1)):
-            if not np.all(np.isfinite(v)):
+            if not np.isfinite(v).all():
                 raise SimulationError(f"chain {name} became non-finite at t = {t1:.6f} s")
         return ChainState(t1, q1, v1, a1, aux1, force)
 
@@ -294,57 +287,52 @@ class Chain:
         y_phi = T y and w = T qd: (M_phi y_phi)_j = sum_k C_c,jk y_k + I_j y_j and
         h_phi,j = sum_k C_s,jk w_k^2, so d/dphi_l gives
         delta_jl sum_k (-C_s,jk y_k + C_c,jk w_k^2) + C_s,jl y_l - C_c,jl w_l^2, and
-        dh_phi/dw_l = 2 C_s,jl w_l; joint coordinates follow by T^T (.) T.
+        dh_phi/dw_l = 2 C_s,jl w_l; joint coordinates follow by T^T (.) T. Evaluated by
+        the compiled :func:`._kernels.dynamics_terms`.
 
         Returns:
             (M (n, n), g (n,), dg/dq (n, n), dg/dqd (n, n)).
         """
-        t = self._t
-        phi = t @ q
-        w = t @ qd
-        y_phi = t @ y
-        diff = phi[:, None] - phi[None, :]
-        cc = self._c * np.cos(diff)
-        cs = self._c * np.sin(diff)
-        m_phi = cc + np.diag(self.inertia.inertia_com)
-        w2 = w * w
-        g_phi = m_phi @ y_phi + cs @ w2
-        d_phi = cs * y_phi[None, :] - cc * w2[None, :]
-        d_phi[np.diag_indices(self.n)] += -cs @ y_phi + cc @ w2
-        return (
-            t.T @ m_phi @ t,
-            t.T @ g_phi,
-            t.T @ d_phi @ t,
-            t.T @ (2.0 * cs * w[None, :]) @ t,
+        n = self.n
+        out = np.empty((n, n)), np.empty(n), np.empty((n, n)), np.empty((n, n))
+        _kernels.dynamics_terms(
+            self._c,
+            self.inertia.inertia_com,
+            np.asarray(q, dtype=float),
+            np.asarray(qd, dtype=float),
+            np.asarray(y, dtype=float),
+            *out,
         )
+        return out
+
+    def compiled_terms(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """(C, I_com): the arrays of the compiled model terms
+        (:func:`.integrators.generalized_alpha_step` uses them), or None for a subclass
+        that brings its own :meth:`dynamics_terms` (which the integrators then call)."""
+        if type(self).dynamics_terms is not Chain.dynamics_terms:
+            return None
+        return self._c, self.inertia.inertia_com
 
     # ------------------------------------------------------------------ kinematics
     def joint_positions(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Absolute link angles phi (n,), rad, and the joint positions (n + 1, 2), m, body
         frame; row i is joint i (origin of link i), the last row the end of bar N."""
-        phi = np.cumsum(q)
-        r = np.zeros((self.n + 1, 2))
-        r[1:] = -np.cumsum(self.lengths[:, None] * _unit(phi), axis=0)
+        z = np.zeros(self.n)
+        phi, _, _, r, _, _, _, _ = self._links(np.asarray(q, dtype=float), z, z)
         return phi, r
+
+    def _links(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> tuple:
+        arm = self.lengths[-1] + self.robot.fin_chord_m
+        return _kernels.link_kinematics(self.lengths, arm, q, qd, qdd)
 
     def kinematics(self, state: ChainState) -> LinkKinematics:
         """Poses, velocities and accelerations of every link and of the fin tip.
 
         Joint i+1 = joint i - L_i u(phi_i); its velocity and acceleration are the time
-        derivatives, -L_i omega_i u'(phi_i) and -L_i (alpha_i u'(phi_i) - omega_i^2 u(phi_i)).
+        derivatives, -L_i omega_i u'(phi_i) and -L_i (alpha_i u'(phi_i) - omega_i^2 u(phi_i))
+        (compiled: :func:`._kernels.link_kinematics`).
         """
-        phi, r = self.joint_positions(state.q)
-        w = np.cumsum(state.qd)
-        al = np.cumsum(state.qdd)
-        u, du = _unit(phi), _unit_deriv(phi)
-        lv = self.lengths[:, None]
-        vel = np.zeros((self.n + 1, 2))
-        acc = np.zeros((self.n + 1, 2))
-        vel[1:] = -np.cumsum(lv * w[:, None] * du, axis=0)
-        acc[1:] = -np.cumsum(lv * (al[:, None] * du - (w * w)[:, None] * u), axis=0)
-        arm = self.lengths[-1] + self.robot.fin_chord_m
-        tip = r[-2] - arm * u[-1]
-        tip_vel = vel[-2] - arm * w[-1] * du[-1]
+        phi, w, al, r, vel, acc, tip, tip_vel = self._links(state.q, state.qd, state.qdd)
         return LinkKinematics(
             t=state.t,
             q=state.q.copy(),
