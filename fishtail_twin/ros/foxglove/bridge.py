@@ -251,7 +251,7 @@ class FoxgloveBridge:
         for a bad payload (a scene that cannot be built from it counts in
         ``stats.errors``); unknown topics and calls after :meth:`close` are ignored."""
         channel = self.channels.get(topic)
-        if channel is None or self.server is None:
+        if channel is None or "server" not in self.__dict__:  # unknown topic, or closed
             return
         st = self.stats
         st.received[topic] = st.received.get(topic, 0) + 1
@@ -262,11 +262,12 @@ class FoxgloveBridge:
         if channel.has_sinks():
             channel.log(data, log_time=log_time)
             st.forwarded[topic] = st.forwarded.get(topic, 0) + 1
-        if topic == self.markers_topic and self.scene_channel.has_sinks():
+        scene_ch, tf_ch = self.scene_channel, self.transforms_channel  # None: no such topic
+        if topic == self.markers_topic and scene_ch is not None and scene_ch.has_sinks():
             self._scene.put("scene", data, log_time)
-        elif topic == self.poses_topic and self.transforms_channel.has_sinks():
+        elif topic == self.poses_topic and tf_ch is not None and tf_ch.has_sinks():
             self._scene.put("transforms", data, log_time)
-        elif topic == self.odom_topic and self.transforms_channel.has_sinks():
+        elif topic == self.odom_topic and tf_ch is not None and tf_ch.has_sinks():
             self._scene.put("odom", data, log_time)  # world -> fish_body (free swimming)
         now = time.monotonic()
         if now - self._last_time_sent >= self.time_period_s:
@@ -282,7 +283,7 @@ class FoxgloveBridge:
         """Stop the scene worker and the server; idempotent."""
         self._scene.stop()
         logging.getLogger("foxglove").removeHandler(self._counter)
-        server, self.server = getattr(self, "server", None), None
+        server = self.__dict__.pop("server", None)  # closed: no server attribute
         if server is not None:
             server.stop()
 
@@ -371,8 +372,12 @@ class _SceneWorker:
         msg, log_time = self._last[kind]
         st = self.bridge.stats
         if kind == "scene":
-            self.bridge.scene_channel.log(msg, log_time=log_time)
+            scene_ch = self.bridge.scene_channel
+            assert scene_ch is not None  # only markers (which make one) are put as "scene"
+            scene_ch.log(msg, log_time=log_time)
             st.scene_frames += 1
         else:
-            self.bridge.transforms_channel.log(msg, log_time=log_time)
+            tf_ch = self.bridge.transforms_channel
+            assert tf_ch is not None  # only poses and odometry (which make one) are put
+            tf_ch.log(msg, log_time=log_time)
             st.transforms += 1
