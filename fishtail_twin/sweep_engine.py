@@ -48,10 +48,13 @@ class SerialEngine:
     def __exit__(self, *exc: object) -> None:
         return None
 
-    def run(self, specs: Sequence[dict]) -> Iterator[tuple[int, Outcome]]:
-        """Yield (index, outcome of :func:`run_spec` plus ``worker``) for every spec."""
+    def run(
+        self, specs: Sequence[dict], task: Callable[[dict], Outcome] | None = None
+    ) -> Iterator[tuple[int, Outcome]]:
+        """Yield (index, outcome of ``task`` (default :func:`run_spec`) plus ``worker``)
+        for every spec."""
         for i, spec in enumerate(specs):
-            yield i, {**run_spec(spec), "worker": "local"}
+            yield i, {**(task or run_spec)(spec), "worker": "local"}
 
 
 def _silence_worker_logs() -> None:
@@ -60,11 +63,12 @@ def _silence_worker_logs() -> None:
         logging.getLogger(name).setLevel(logging.CRITICAL + 1)
 
 
-def _task(spec: dict) -> Outcome:
-    """One case on a Dask worker: :func:`run_spec`, plus the worker's address."""
+def _task(spec: dict, task: Callable[[dict], Outcome] | None = None) -> Outcome:
+    """One case on a Dask worker: ``task`` (default :func:`run_spec`), plus the worker's
+    address."""
     from distributed import get_worker
 
-    out = run_spec(spec)
+    out = (task or run_spec)(spec)
     try:
         out["worker"] = get_worker().address
     except ValueError:  # not on a worker (Dask's synchronous scheduler)
@@ -291,15 +295,20 @@ class DaskEngine:
                 + (f"; it failed ({errors[0]}), the cases will compile" if errors else "")
             )
 
-    def run(self, specs: Sequence[dict]) -> Iterator[tuple[int, Outcome]]:
-        """Submit every spec; yield (index, outcome) as cases finish, in any order."""
+    def run(
+        self, specs: Sequence[dict], task: Callable[[dict], Outcome] | None = None
+    ) -> Iterator[tuple[int, Outcome]]:
+        """Submit every spec; yield (index, outcome) as cases finish, in any order.
+
+        ``task``: the function each spec runs on a worker (default :func:`run_spec`; a
+        module-level function, so that Dask sends it by name)."""
         from distributed import as_completed
 
         by_key: dict[str, list[int]] = defaultdict(list)
         for i, spec in enumerate(specs):
             by_key[case_key(spec)].append(i)
         futures = {
-            self.client.submit(_task, specs[idx[0]], key=f"fishtail-case-{key}"): idx
+            self.client.submit(_task, specs[idx[0]], task, key=f"fishtail-case-{key}"): idx
             for key, idx in by_key.items()
         }
         for fut in as_completed(futures):

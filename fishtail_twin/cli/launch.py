@@ -41,6 +41,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="free swimming: the dynamics node's mode: free (swim.yaml; odometry on "
         "/fishtail/odom)",
     )
+    parser.add_argument(
+        "--sensors",
+        action="store_true",
+        help="also publish the simulated sensors of sensors.yaml (/fishtail/sensors/...)",
+    )
     add_foxglove_arguments(parser)
     parser.add_argument(
         "--domain-id",
@@ -93,6 +98,7 @@ def run(args: argparse.Namespace) -> int:
                 foxglove_port=args.foxglove_port,
                 domain_id=args.domain_id,
                 free=args.free,
+                sensors=args.sensors,
                 on_progress=progress,
                 on_start=started,
             )

@@ -47,11 +47,18 @@ holds which section; load, write, variants).
 
 from __future__ import annotations
 
-from fishtail_twin.config import fe_sections, files, schema, sections
+from fishtail_twin.config import fe_sections, files, schema, sections, sensor_sections
 from fishtail_twin.config.fe_sections import *  # noqa: F403
 from fishtail_twin.config.files import *  # noqa: F403
 from fishtail_twin.config.schema import *  # noqa: F403
 from fishtail_twin.config.sections import *  # noqa: F403
+from fishtail_twin.config.sensor_sections import *  # noqa: F403
 
 # The package's API is its three modules' (each lists its own).
-__all__ = [*sections.__all__, *fe_sections.__all__, *schema.__all__, *files.__all__]
+__all__ = [
+    *sections.__all__,
+    *fe_sections.__all__,
+    *sensor_sections.__all__,
+    *schema.__all__,
+    *files.__all__,
+]

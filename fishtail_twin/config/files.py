@@ -30,6 +30,7 @@ from fishtail_twin.config.sections import (
     SwimConfig,
     TopicsConfig,
 )
+from fishtail_twin.config.sensor_sections import SensorsConfig
 from fishtail_twin.errors import ConfigError, InputError
 
 __all__ = [
@@ -73,6 +74,7 @@ SECTIONS: dict[str, SectionFile] = {
     "swim": SectionFile("swim.yaml", "/fishtail/dynamics", SwimConfig),
     "foxglove": SectionFile("foxglove.yaml", "/fishtail/foxglove", FoxgloveConfig, False),
     "fe": SectionFile("fe.yaml", "/fishtail/fe", FeConfig, False),
+    "sensors": SectionFile("sensors.yaml", "/fishtail/sensors", SensorsConfig, False),
 }
 
 #: The sections of :class:`TwinConfig`: name -> (file name, node key, dataclass).

@@ -48,7 +48,7 @@ from typing import TypedDict
 
 import numpy as np
 
-from fishtail_twin.config import TwinConfig
+from fishtail_twin.config import PumpConfig, TwinConfig
 from fishtail_twin.core.chain import Chain, ChainState
 from fishtail_twin.core.cycles import whole_cycles
 from fishtail_twin.core.hydro.loads import HydroLoads, HydroModel
@@ -188,7 +188,13 @@ class Twin:
         strong_tol: relative tolerance on Q_rest of the ``"strong"`` sub-iterations (at
             1e-8 they stall with the panel method).
         max_subiterations: cap on the ``"strong"`` sub-iterations per step.
+
+    Attributes:
+        pump_factory: makes each step's pump from the pump config and state (``Pump``; a
+            recorded pressure instead: :mod:`fishtail_twin.core.drive`).
     """
+
+    pump_factory: Callable[[PumpConfig, PumpState], Pump] = Pump
 
     def __init__(
         self,
@@ -235,7 +241,7 @@ class Twin:
         s = self.state
         k1 = s.step + 1
         t1 = sim_time(k1, self.dt_ns)
-        pump = Pump(self._pump.cfg, s.pump)
+        pump = self.pump_factory(self._pump.cfg, s.pump)
         p1 = pump.advance_to(t1)
         water = s.water
         loads = s.loads

@@ -60,6 +60,7 @@ from fishtail_twin.config import (
 )
 from fishtail_twin.core.chain import Chain
 from fishtail_twin.core.hydro.loads import HydroLoads
+from fishtail_twin.core.sensors.signals import imu
 from fishtail_twin.core.twin import CouplingMemory, structure_step
 from fishtail_twin.errors import ConfigError
 from fishtail_twin.ros import convert, prebuilt, topics
@@ -67,6 +68,7 @@ from fishtail_twin.ros.free_swim import DYNAMICS_MODES, FreeDynamics
 from fishtail_twin.ros.pacing import LagMonitor
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.registry import TIME_MODES
+from fishtail_twin.ros.sensors import SensorStage
 from fishtail_twin.ros.spin import run_node
 from fishtail_twin.ros.splits import Splits
 from fishtail_twin.ros.timing import StepTimer
@@ -77,7 +79,9 @@ __all__ = ["DynamicsNode", "main"]
 class DynamicsNode(Node):
     """Chain dynamics node; see the module docstring for the step handshake."""
 
-    def __init__(self, namespace: str = "/fishtail", **kwargs: Any):
+    def __init__(
+        self, namespace: str = "/fishtail", twin_cfg: TwinConfig | None = None, **kwargs: Any
+    ):
         super().__init__("dynamics", namespace=namespace, **kwargs)
         self.topics = ConfigParameters(self, TopicsConfig).config
         robot = ConfigParameters(self, RobotConfig).config
@@ -139,6 +143,8 @@ class DynamicsNode(Node):
         topics.subscription(self, t.hydro_joint_torques, self._on_torques)
         topics.subscription(self, t.hydro_added_mass, self._on_added_mass)
         topics.subscription(self, t.run_until, self._on_run_until)
+        skip = () if self.free is not None else ("imu",)  # the IMU rides the free fish only
+        self.sensors = SensorStage(self, "dynamics", twin_cfg, self.dt, n, skip)
         run_until_s = self.declare_parameter(
             "run_until_s",
             0.0,
@@ -293,6 +299,18 @@ class DynamicsNode(Node):
                 self._pub_poses.publish(poses)
         if self.free is not None:
             self.free.publish_odometry(ns)
+        if self.sensors:
+            self._publish_sensors(ns)
+
+    def _publish_sensors(self, ns: int) -> None:
+        """The bend sensor and, for the free fish, the IMU (the sensors stage)."""
+        stage = self.sensors
+        if stage.wants("joint_states"):
+            stage.publish("joint_states", ns, self.state.q)
+        if self.free is not None and stage.wants("imu"):
+            imu_cfg = stage.imu_config
+            body = self.free.fish.body_motion(self.free.state)
+            stage.publish("imu", ns, imu(body, imu_cfg.position_x_m, imu_cfg.gravity_m_s2))
 
     def _request_next(self) -> None:
         """Publish /clock = t_{k+1} once, if the run limit allows it."""
@@ -308,5 +326,5 @@ class DynamicsNode(Node):
 
 def main(args: Sequence[str] | None = None, cfg: TwinConfig | None = None) -> int:
     """Run the dynamics node (``args``: ROS arguments)."""
-    namespace = (cfg or load_config()).topics.namespace
-    return run_node(lambda: DynamicsNode(namespace), args)
+    cfg = cfg or load_config()
+    return run_node(lambda: DynamicsNode(cfg.topics.namespace, cfg), args)

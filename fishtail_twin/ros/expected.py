@@ -12,6 +12,8 @@ run of N steps, t_k = k dt for k = 0..N, with t_N the run limit:
 * ``run_until``: the launcher's one command.
 * free swimming (the dynamics node's ``mode: free``): per state also ``dynamics/body_state``
   and ``odom``.
+* the sensors stage (``launch --sensors``): per step the pressure and the pump command,
+  per state the joint sensor and the load cell (clamped) or the IMU (free).
 
 So the last step N publishes its state, the pump's p(t_N) (answer to the clock t_N sent
 at step N-1) and the hydro loads at t_N, markers if due, and no clock. The launcher stops
@@ -24,7 +26,7 @@ from __future__ import annotations
 
 import os
 
-from fishtail_twin.config import TwinConfig
+from fishtail_twin.config import SensorsConfig, TwinConfig
 from fishtail_twin.ros.launch_result import RecordingSummary
 
 __all__ = ["expected_counts", "marker_count", "recording_summary"]
@@ -42,9 +44,12 @@ def marker_count(cfg: TwinConfig, steps: int) -> int:
     return n
 
 
-def expected_counts(cfg: TwinConfig, steps: int, free: bool = False) -> dict[str, int]:
+def expected_counts(
+    cfg: TwinConfig, steps: int, free: bool = False, sensors: SensorsConfig | None = None
+) -> dict[str, int]:
     """Topic name -> messages of a run of ``steps`` steps (see the module docstring);
-    ``free``: the dynamics node in ``mode: free``."""
+    ``free``: the dynamics node in ``mode: free``; ``sensors``: the sensors stage on
+    (``launch --sensors``, :func:`fishtail_twin.ros.sensors.sensor_counts`)."""
     t = cfg.topics
     states = steps + 1
     counts = {
@@ -63,11 +68,19 @@ def expected_counts(cfg: TwinConfig, steps: int, free: bool = False) -> dict[str
         counts[f"{t.hydro_link_wrench.name}/link_{i + 1}"] = states
     if free:
         counts[t.body_state.name] = counts[t.odom.name] = states
+    if sensors is not None:
+        from fishtail_twin.ros.sensors import sensor_counts
+
+        counts.update(sensor_counts(sensors, steps, free))
     return counts
 
 
 def recording_summary(
-    path: str | os.PathLike, cfg: TwinConfig, steps: int | None = None, free: bool = False
+    path: str | os.PathLike,
+    cfg: TwinConfig,
+    steps: int | None = None,
+    free: bool = False,
+    sensors: SensorsConfig | None = None,
 ) -> RecordingSummary:
     """What a launched run's recording holds: ``{"path", "messages", "topics",
     "expected_messages", "damage"}``; ``expected_messages`` is :func:`expected_counts`'s
@@ -75,7 +88,7 @@ def recording_summary(
     from fishtail_twin.errors import InputError
     from fishtail_twin.ros.bag.reader import BagReader
 
-    expected = None if steps is None else sum(expected_counts(cfg, steps, free).values())
+    expected = None if steps is None else sum(expected_counts(cfg, steps, free, sensors).values())
     out = RecordingSummary(
         path=str(path), messages=0, topics=0, expected_messages=expected, damage=[]
     )

@@ -48,9 +48,11 @@ from fishtail_twin.core.chain import Chain, ChainState
 from fishtail_twin.core.hydro.loads import HydroLoads, HydroModel
 from fishtail_twin.core.kinematics import LinkKinematics
 from fishtail_twin.core.scenario import make_water
+from fishtail_twin.core.sensors.signals import load_cell
 from fishtail_twin.ros import convert, prebuilt, topics
 from fishtail_twin.ros.free_swim import FreeWater
 from fishtail_twin.ros.params import ConfigParameters
+from fishtail_twin.ros.sensors import SensorStage
 from fishtail_twin.ros.spin import run_node
 from fishtail_twin.ros.splits import Splits
 from fishtail_twin.ros.timing import StepTimer
@@ -115,6 +117,7 @@ class HydroNode(Node):
         topics.subscription(self, t.joint_states, self._on_joint_states)
         topics.subscription(self, t.joint_accelerations, self._on_qdd)
         self.free = FreeWater(self, cfg, self._try_solve)  # used if the fish is free
+        self.sensors = SensorStage(self, "hydro", base, cfg.chain.dt_s, n)  # launch --sensors
 
     def _on_joint_states(self, msg: JointState) -> None:
         with self.splits.section("callback"):
@@ -179,6 +182,10 @@ class HydroNode(Node):
             self._marker_ns = ns
             if topics.wanted(self._pub_markers):
                 self._publish_markers(ns, kin)
+        if self.sensors and not free and self.sensors.wants("wrench"):
+            x = self.sensors.load_cell_x_m
+            cell = load_cell(self.chain.inertia, kin, loads.force, loads.moment, x)
+            self.sensors.publish("wrench", ns, cell)
         # Last: whoever sees the wrench of state k knows that all of step k is published.
         with sp.section("build"):
             wrench = self._out_wrench.fill(ns, loads.force, loads.moment)

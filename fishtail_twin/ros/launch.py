@@ -72,6 +72,7 @@ class TwinLaunch:
         domain_id: ROS_DOMAIN_ID for every process (default: the environment's).
         node_args: extra ROS arguments per node name, e.g. ``{"pump": ["-p", "x:=1.0"]}``.
         free: free swimming (the dynamics node's ``mode: free``, odometry on ``odom``).
+        sensors: the sensors stage (``sensors.yaml``; :mod:`fishtail_twin.ros.sensors`).
         collect: topic names whose raw payloads are kept in ``result.messages``.
         log_dir: where the node logs go (default: a new directory under ROS_LOG_DIR or
             ~/.ros/log; the newest 5 such are kept, see :mod:`.launch_logs`).
@@ -97,6 +98,7 @@ class TwinLaunch:
         domain_id: int | None = None,
         node_args: dict[str, Sequence[str]] | None = None,
         free: bool = False,
+        sensors: bool = False,
         collect: Sequence[str] = (),
         log_dir: str | os.PathLike | None = None,
         startup_timeout_s: float = 30.0,
@@ -129,6 +131,14 @@ class TwinLaunch:
             )
         if free:
             self.node_args.setdefault("dynamics", []).extend(["-p", "mode:=free"])
+        self.sensors = None  # the sensors stage's config when it is on
+        if sensors:
+            from fishtail_twin.config import load_named_section
+
+            self.sensors = load_named_section("sensors", self.cfg.directory)
+            # the hydro node's sensor is the load cell at the clamp: not on a free fish
+            for name in ("pump", "dynamics") if free else TWIN_NODES:
+                self.node_args.setdefault(name, []).extend(["-p", "sensors:=true"])
         self.collect = list(collect)
         # Under ROS_LOG_DIR (else ~/.ros/log), the newest 5 launches kept (launch_logs.py).
         self._logs = LaunchLogs(log_dir)
@@ -249,8 +259,8 @@ class TwinLaunch:
 
         ns = self.cfg.topics.namespace
         makers = {
-            "pump": lambda: PumpNode(ns, context=self._ctx),
-            "dynamics": lambda: DynamicsNode(ns, context=self._ctx),
+            "pump": lambda: PumpNode(ns, self.cfg, context=self._ctx),
+            "dynamics": lambda: DynamicsNode(ns, self.cfg, context=self._ctx),
             "hydro": lambda: HydroNode(self.cfg, ns, context=self._ctx),
         }
         for name in TWIN_NODES:
@@ -262,8 +272,13 @@ class TwinLaunch:
     def _make_launcher_node(self) -> None:
         from fishtail_twin.ros.launch_graph import LauncherNode
 
+        extra: list[str] = []
+        if self.sensors is not None:
+            from fishtail_twin.ros.sensors import sensor_topics
+
+            extra = sensor_topics(self.sensors, self.free)
         self._node = LauncherNode(
-            self.cfg, self.collect, self.result.messages, self.free, context=self._ctx
+            self.cfg, self.collect, self.result.messages, self.free, extra, context=self._ctx
         )
         self._executor.add_node(self._node)
 
@@ -497,7 +512,9 @@ class TwinLaunch:
 
             complete = self.result.ok and not self.result.interrupted
             steps = self.result.steps if complete else None
-            self.result.recording = recording_summary(record, self.cfg, steps, self.free)
+            self.result.recording = recording_summary(
+                record, self.cfg, steps, self.free, self.sensors
+            )
         for name, st in self.result.nodes.items():
             if st.log and st.physics_calls is None:
                 read_back(self.result, name, "".join(log_tail(st.log, 50)))

@@ -30,6 +30,8 @@ class LauncherNode(Node):
         messages: where they go (topic name -> payloads in arrival order).
         free: the dynamics node is in ``mode: free`` (the recorder must also have ``odom``
             and ``dynamics/body_state`` before sim time starts).
+        extra_topics: more topics the twin publishes that the recorder must have first
+            (the sensors stage's).
         **kwargs: passed to :class:`rclpy.node.Node` (``context``).
 
     Attributes:
@@ -44,6 +46,7 @@ class LauncherNode(Node):
         collect: list[str],
         messages: dict[str, list[bytes]],
         free: bool = False,
+        extra_topics: list[str] | None = None,
         **kwargs: Any,
     ):
         t = cfg.topics
@@ -53,6 +56,7 @@ class LauncherNode(Node):
         )
         self.cfg = cfg
         self.free = free  # free swimming: odom and body_state are published too
+        self.extra_topics = list(extra_topics or [])
         self.thrust: list[tuple[int, float]] = []
         self.last_ns = -1
         self.collected = 0
@@ -124,6 +128,7 @@ class LauncherNode(Node):
             skip += (t.odom.name, t.body_state.name)
         names = [s.name for s in t.specs() if s.name not in skip]
         names += [f"{t.hydro_link_wrench.name}/link_{i + 1}" for i in range(self.cfg.robot.n_links)]
+        names += self.extra_topics
         return [
             name
             for name in names

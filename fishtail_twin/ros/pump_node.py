@@ -29,6 +29,7 @@ from fishtail_twin.core.pump import Pump
 from fishtail_twin.ros import convert, prebuilt, topics
 from fishtail_twin.ros.command_report import CommandCounts
 from fishtail_twin.ros.params import ConfigParameters
+from fishtail_twin.ros.sensors import SensorStage
 from fishtail_twin.ros.spin import run_node
 from fishtail_twin.ros.splits import Splits
 
@@ -38,7 +39,9 @@ __all__ = ["PumpNode", "main"]
 class PumpNode(Node):
     """Pump node; ``namespace`` is ``topics.yaml``'s (``/fishtail``)."""
 
-    def __init__(self, namespace: str = "/fishtail", **kwargs: Any):
+    def __init__(
+        self, namespace: str = "/fishtail", twin_cfg: TwinConfig | None = None, **kwargs: Any
+    ):
         super().__init__("pump", namespace=namespace, **kwargs)
         self.topics = ConfigParameters(self, TopicsConfig).config
         self.params = ConfigParameters(self, PumpConfig, mutable=True, on_change=self._changed)
@@ -50,6 +53,7 @@ class PumpNode(Node):
         self._out = prebuilt.PressureOut()
         topics.subscription(self, self.topics.clock, self._on_clock)
         topics.subscription(self, self.topics.pressure_command, self._on_command)
+        self.sensors = SensorStage(self, "pump", twin_cfg)  # launch --sensors
 
     def _changed(self, cfg: PumpConfig, changes: dict[str, Any]) -> None:
         self.pump.set_parameters(**changes)
@@ -69,6 +73,10 @@ class PumpNode(Node):
                 out = self._out.fill(ns, p)
             with sp.section("publish"):
                 self._pub.publish(out)
+            if self.sensors:
+                for name, value in (("pressure", p), ("command", self.pump.state.command_pa)):
+                    if self.sensors.wants(name):
+                        self.sensors.publish(name, ns, (value,))
             sp.step()
 
     def _on_command(self, msg: FluidPressure) -> None:
@@ -98,5 +106,5 @@ class PumpNode(Node):
 
 def main(args: Sequence[str] | None = None, cfg: TwinConfig | None = None) -> int:
     """Run the pump node (``args``: ROS arguments, e.g. ``--ros-args --params-file F``)."""
-    namespace = (cfg or load_config()).topics.namespace
-    return run_node(lambda: PumpNode(namespace), args)
+    cfg = cfg or load_config()
+    return run_node(lambda: PumpNode(cfg.topics.namespace, cfg), args)

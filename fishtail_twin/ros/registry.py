@@ -34,7 +34,9 @@ NODES: dict[str, tuple[str, tuple[str, ...]]] = {
 #: "*": every node.
 NODE_EXTRA_PARAMETERS: dict[str, dict[str, type]] = {
     "*": {"use_sim_time": bool},
-    "dynamics": {"time_mode": str, "run_until_s": float, "mode": str},
+    "pump": {"sensors": bool},
+    "dynamics": {"time_mode": str, "run_until_s": float, "mode": str, "sensors": bool},
+    "hydro": {"sensors": bool},
     "recorder": {"output": str, "topics": tuple[str, ...], "all": bool, "config_dir": str},
     "foxglove": {"topics": tuple[str, ...]},
 }

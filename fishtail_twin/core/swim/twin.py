@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from fishtail_twin.config import SwimConfig, TwinConfig
+from fishtail_twin.config import PumpConfig, SwimConfig, TwinConfig
 from fishtail_twin.core.chain import ChainState
 from fishtail_twin.core.pump import Pump, PumpState
 from fishtail_twin.core.swim.multibody import FreeFish, frame_matrix
@@ -181,7 +181,13 @@ class SwimTwin:
         water: a free-swimming water model (``step(kin, body) -> SwimLoads``:
             :class:`~fishtail_twin.core.swim.water.SwimmingHydro` or
             :class:`~fishtail_twin.core.swim.water.SwimmingStandIn`), or None (in air).
+
+    Attributes:
+        pump_factory: makes each step's pump (as the clamped twin's,
+            :attr:`fishtail_twin.core.twin.Twin.pump_factory`).
     """
+
+    pump_factory: Callable[[PumpConfig, PumpState], Pump] = Pump
 
     def __init__(self, cfg: TwinConfig, water=None):
         self.cfg = cfg
@@ -223,7 +229,7 @@ class SwimTwin:
         s = self.state
         k1 = s.step + 1
         t1 = sim_time(k1, self.dt_ns)
-        pump = Pump(self._pump.cfg, s.pump)
+        pump = self.pump_factory(self._pump.cfg, s.pump)
         p1 = pump.advance_to(t1)
         water, loads = s.water, s.loads
         if water is not None and loads is None:
