@@ -46,6 +46,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="also publish the simulated sensors of sensors.yaml (/fishtail/sensors/...)",
     )
+    parser.add_argument(
+        "--follow",
+        metavar="TOPIC",
+        help="follow a robot: its measured pressure (FluidPressure on TOPIC) drives the twin in "
+        "real time, in the pump node's place",
+    )
+    parser.add_argument(
+        "--map",
+        action="append",
+        default=[],
+        metavar="NAME=TOPIC",
+        help="with --follow: the robot's measurement NAME (joint_states, wrench, imu) on TOPIC; "
+        "the twin publishes measured - predicted on /fishtail/residual/NAME",
+    )
     add_foxglove_arguments(parser)
     parser.add_argument(
         "--domain-id",
@@ -62,6 +76,7 @@ def run(args: argparse.Namespace) -> int:
     from fishtail_twin.cli._foxglove import print_foxglove_url
     from fishtail_twin.ros.launch import launch_twin
 
+    follow_map = _follow_map(args)
     bar = tqdm(
         total=round(args.duration, 6),
         unit="sim s",
@@ -99,6 +114,8 @@ def run(args: argparse.Namespace) -> int:
                 domain_id=args.domain_id,
                 free=args.free,
                 sensors=args.sensors,
+                follow=args.follow,
+                follow_map=follow_map,
                 on_progress=progress,
                 on_start=started,
             )
@@ -117,6 +134,16 @@ def run(args: argparse.Namespace) -> int:
             print(f"fishtail-twin launch: error: {result.message}", file=sys.stderr)
         return 1
     return 0
+
+
+def _follow_map(args: argparse.Namespace) -> dict[str, str]:
+    """``--map`` items (only with ``--follow``)."""
+    from fishtail_twin.errors import InputError
+    from fishtail_twin.robot.recording import parse_map
+
+    if args.map and not args.follow:
+        raise InputError("--map names the robot's topics for --follow; give --follow TOPIC")
+    return parse_map(args.map)
 
 
 def summary_lines(result: LaunchResult) -> list[str]:

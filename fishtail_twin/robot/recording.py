@@ -9,7 +9,9 @@ orientation, angular velocity, linear acceleration).
 
 Which topic holds which group: ``--map NAME=TOPIC`` (the robot's names), else the
 sensors stage's topic of ``sensors.yaml``, else the twin's ground-truth topic of
-``topics.yaml`` (then the twin predicts it without a sensor model: ``Series.raw``). Times
+``topics.yaml`` (then the twin predicts it without a sensor model: ``Series.raw``). A
+recording with any sensor topic is read as a measurement: its ground-truth topics (the
+twin's own recording beside its sensors) are left out. Times
 are the messages' ``header.stamp`` (the robot's clock, or sim time for the twin's own
 recordings), or the log time for a topic whose stamps are all zero.
 """
@@ -234,6 +236,10 @@ def read_recording(
             if info is not None and info.type == GROUPS[name].type and info.count:
                 chosen[name] = (topic, raw)
                 break
+    if any(not raw for _, raw in chosen.values()):
+        # a recording of sensors (the robot's, or the sensors stage's): the twin's ground
+        # truth beside them is not a measurement
+        chosen = {g: c for g, c in chosen.items() if not c[1]}
     names = {g: channel_names("wrench" if g == "hydro_wrench" else g, n_joints) for g in chosen}
     by_topic = {topic: g for g, (topic, _) in chosen.items()}
     rows: dict[str, list[tuple[int, int, list[float]]]] = {g: [] for g in chosen}

@@ -73,6 +73,10 @@ class TwinLaunch:
         node_args: extra ROS arguments per node name, e.g. ``{"pump": ["-p", "x:=1.0"]}``.
         free: free swimming (the dynamics node's ``mode: free``, odometry on ``odom``).
         sensors: the sensors stage (``sensors.yaml``; :mod:`fishtail_twin.ros.sensors`).
+        follow: the robot's pressure topic: the twin follows it in real time (the follow
+            node in the pump's place, :mod:`fishtail_twin.ros.follow_node`).
+        follow_map: NAME -> the robot's topic of each measurement to publish a residual
+            of (``joint_states``, ``wrench``, ``imu``).
         collect: topic names whose raw payloads are kept in ``result.messages``.
         log_dir: where the node logs go (default: a new directory under ROS_LOG_DIR or
             ~/.ros/log; the newest 5 such are kept, see :mod:`.launch_logs`).
@@ -99,6 +103,8 @@ class TwinLaunch:
         node_args: dict[str, Sequence[str]] | None = None,
         free: bool = False,
         sensors: bool = False,
+        follow: str | None = None,
+        follow_map: dict[str, str] | None = None,
         collect: Sequence[str] = (),
         log_dir: str | os.PathLike | None = None,
         startup_timeout_s: float = 30.0,
@@ -131,13 +137,18 @@ class TwinLaunch:
             )
         if free:
             self.node_args.setdefault("dynamics", []).extend(["-p", "mode:=free"])
+        self.follow = follow
+        self.twin_nodes = TWIN_NODES
+        self._residual_topics: list[str] = []
+        if follow is not None:
+            self._follow_args(follow, follow_map or {}, free)
         self.sensors = None  # the sensors stage's config when it is on
         if sensors:
             from fishtail_twin.config import load_named_section
 
             self.sensors = load_named_section("sensors", self.cfg.directory)
             # the hydro node's sensor is the load cell at the clamp: not on a free fish
-            for name in ("pump", "dynamics") if free else TWIN_NODES:
+            for name in ("pump", "dynamics") if free else self.twin_nodes:
                 self.node_args.setdefault(name, []).extend(["-p", "sensors:=true"])
         self.collect = list(collect)
         # Under ROS_LOG_DIR (else ~/.ros/log), the newest 5 launches kept (launch_logs.py).
@@ -152,7 +163,7 @@ class TwinLaunch:
         self.env["ROS_LOG_DIR"] = str(self.log_dir)
         self._procs = NodeProcesses()
         self.result = LaunchResult(
-            mode=mode, composed=composed, nodes=self._procs.status, log_dir=str(self.log_dir)
+            mode=self.mode, composed=composed, nodes=self._procs.status, log_dir=str(self.log_dir)
         )
         # rclpy objects, made by start(): Context, SingleThreadedExecutor, LauncherNode
         self._ctx: Any = None
@@ -188,6 +199,32 @@ class TwinLaunch:
         cmd += extra if name == "recorder" else ["--ros-args", *extra]
         self._procs.spawn(name, cmd, self.log_dir / f"{name}.log", self.env)
 
+    def _follow_args(self, topic: str, mapping: dict[str, str], free: bool) -> None:
+        """``launch --follow``: the follow node's parameters; sim time in real time."""
+        from fishtail_twin.ros.follow_node import RESIDUAL_NAMES
+        from fishtail_twin.ros.registry import FOLLOW_NODES
+
+        if not topic.startswith("/"):
+            raise InputError(f"--follow {topic}: expected an absolute topic name (/robot/...)")
+        for name in mapping:
+            if name not in RESIDUAL_NAMES:
+                raise InputError(
+                    f"--map {name}=...: a residual needs NAME in {list(RESIDUAL_NAMES)}"
+                )
+        self.twin_nodes = FOLLOW_NODES
+        self.mode = "realtime"
+        ns = self.cfg.topics.namespace
+        self._residual_topics = [
+            f"{ns.rstrip('/')}/residual/{g}"
+            for g in mapping
+            if (g != "imu" or free) and (g != "wrench" or not free)
+        ]
+        items = [f"{k}={v}" for k, v in mapping.items()] or [""]
+        args = ["-p", f"input_topic:={topic}", "-p", f"residuals:={items!r}"]
+        if free:
+            args += ["-p", "mode:=free"]
+        self.node_args.setdefault("follow", []).extend(args)
+
     def _node_extra(self, name: str) -> list[str]:
         extra = list(self.node_args.get(name, []))
         if name == "dynamics":
@@ -217,7 +254,7 @@ class TwinLaunch:
             }
         )
         try:
-            for name in [] if self.composed else TWIN_NODES:
+            for name in [] if self.composed else self.twin_nodes:
                 self._spawn(name, self._node_extra(name))
             if self.record is not None:
                 self._spawn("recorder", ["-o", str(self.record), "-a"])
@@ -245,25 +282,27 @@ class TwinLaunch:
 
     def _composed_args(self) -> list[str]:
         args = ["--ros-args"]
-        for f in params_files(TWIN_NODES, self.cfg.directory):
+        for f in params_files(self.twin_nodes, self.cfg.directory):
             args += ["--params-file", f]
         args += ["-p", f"time_mode:={self.mode}"]
-        for name in TWIN_NODES:
+        for name in self.twin_nodes:
             args += self.node_args.get(name, [])
         return args
 
     def _start_composed(self) -> None:
         from fishtail_twin.ros.dynamics_node import DynamicsNode
+        from fishtail_twin.ros.follow_node import FollowNode
         from fishtail_twin.ros.hydro_node import HydroNode
         from fishtail_twin.ros.pump_node import PumpNode
 
         ns = self.cfg.topics.namespace
         makers = {
+            "follow": lambda: FollowNode(self.cfg, ns, context=self._ctx),
             "pump": lambda: PumpNode(ns, self.cfg, context=self._ctx),
             "dynamics": lambda: DynamicsNode(ns, self.cfg, context=self._ctx),
             "hydro": lambda: HydroNode(self.cfg, ns, context=self._ctx),
         }
-        for name in TWIN_NODES:
+        for name in self.twin_nodes:
             node = makers[name]()
             self._inproc[name] = node
             self._executor.add_node(node)
@@ -277,13 +316,21 @@ class TwinLaunch:
             from fishtail_twin.ros.sensors import sensor_topics
 
             extra = sensor_topics(self.sensors, self.free)
+        extra += self._residual_topics
+        robot = [self.follow] if self.follow is not None else []
         self._node = LauncherNode(
-            self.cfg, self.collect, self.result.messages, self.free, extra, context=self._ctx
+            self.cfg,
+            self.collect,
+            self.result.messages,
+            self.free,
+            extra,
+            robot,
+            context=self._ctx,
         )
         self._executor.add_node(self._node)
 
     def _wait_for_graph(self, deadline: float) -> None:
-        wanted_nodes = set(TWIN_NODES) | ({"recorder"} if self.record is not None else set())
+        wanted_nodes = set(self.twin_nodes) | ({"recorder"} if self.record is not None else set())
         wanted_nodes |= {"foxglove"} if self.foxglove else set()
         missing = "nodes"
         while time.monotonic() < deadline:
@@ -511,7 +558,8 @@ class TwinLaunch:
             from fishtail_twin.ros.expected import recording_summary
 
             complete = self.result.ok and not self.result.interrupted
-            steps = self.result.steps if complete else None
+            # following a robot, the residuals' counts follow the robot's samples
+            steps = self.result.steps if complete and self.follow is None else None
             self.result.recording = recording_summary(
                 record, self.cfg, steps, self.free, self.sensors
             )

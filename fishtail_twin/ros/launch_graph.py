@@ -32,6 +32,9 @@ class LauncherNode(Node):
             and ``dynamics/body_state`` before sim time starts).
         extra_topics: more topics the twin publishes that the recorder must have first
             (the sensors stage's).
+        robot_topics: ``FluidPressure`` topics another program publishes, on which a first
+            message must have come before sim time starts (``launch --follow``: the
+            robot's pressure).
         **kwargs: passed to :class:`rclpy.node.Node` (``context``).
 
     Attributes:
@@ -47,6 +50,7 @@ class LauncherNode(Node):
         messages: dict[str, list[bytes]],
         free: bool = False,
         extra_topics: list[str] | None = None,
+        robot_topics: list[str] | None = None,
         **kwargs: Any,
     ):
         t = cfg.topics
@@ -57,6 +61,19 @@ class LauncherNode(Node):
         self.cfg = cfg
         self.free = free  # free swimming: odom and body_state are published too
         self.extra_topics = list(extra_topics or [])
+        self.robot_topics = list(robot_topics or [])
+        self.robot_seen: set[str] = set()
+        if self.robot_topics:
+            from rclpy.qos import QoSProfile, ReliabilityPolicy
+            from sensor_msgs.msg import FluidPressure
+
+            qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
+            for name in self.robot_topics:
+
+                def seen(_msg: bytes, name: str = name) -> None:
+                    self.robot_seen.add(name)
+
+                self.create_subscription(FluidPressure, name, seen, qos, raw=True)
         self.thrust: list[tuple[int, float]] = []
         self.last_ns = -1
         self.collected = 0
@@ -110,6 +127,7 @@ class LauncherNode(Node):
         if self.run_pub.get_subscription_count() < 1:
             bad.append(t.run_until.name)
         bad += [s.topic_name for s in self.subs if s.get_publisher_count() < 1]
+        bad += [f"{n} (no message yet)" for n in self.robot_topics if n not in self.robot_seen]
         if recorder:
             bad += [f"{name} (recorder)" for name in self.unrecorded()]
         if not foxglove_ready:

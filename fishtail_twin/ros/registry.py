@@ -9,7 +9,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["NODES", "NODE_EXTRA_PARAMETERS", "TWIN_NODES", "TIME_MODES", "params_files"]
+__all__ = [
+    "NODES",
+    "NODE_EXTRA_PARAMETERS",
+    "TWIN_NODES",
+    "FOLLOW_NODES",
+    "TIME_MODES",
+    "params_files",
+]
 
 #: How sim time runs (the dynamics node's ``time_mode``, ``launch --mode``): as fast as the
 #: physics allows, or paced by the wall clock.
@@ -28,6 +35,8 @@ NODES: dict[str, tuple[str, tuple[str, ...]]] = {
         "fishtail_twin.ros.foxglove.node",
         ("topics.yaml", "robot.yaml", "foxglove.yaml"),
     ),
+    # launch --follow: the pump's place taken by the robot's pressure (and residuals)
+    "follow": ("fishtail_twin.ros.follow_node", ("topics.yaml",)),
 }
 
 #: Parameters a node declares beyond its params files' fields (name -> Python type);
@@ -37,12 +46,21 @@ NODE_EXTRA_PARAMETERS: dict[str, dict[str, type]] = {
     "pump": {"sensors": bool},
     "dynamics": {"time_mode": str, "run_until_s": float, "mode": str, "sensors": bool},
     "hydro": {"sensors": bool},
+    "follow": {
+        "input_topic": str,
+        "residuals": tuple[str, ...],
+        "delay_s": float,
+        "hold_timeout_s": float,
+        "mode": str,
+    },
     "recorder": {"output": str, "topics": tuple[str, ...], "all": bool, "config_dir": str},
     "foxglove": {"topics": tuple[str, ...]},
 }
 
 #: The nodes of the twin itself (without the recorder), in start order.
 TWIN_NODES = ("pump", "dynamics", "hydro")
+#: The same following a robot (``launch --follow``): its pressure in the pump's place.
+FOLLOW_NODES = ("follow", "dynamics", "hydro")
 
 
 def params_files(names: tuple[str, ...] | list[str], config_dir: str | Path) -> list[str]:
