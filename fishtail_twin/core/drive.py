@@ -21,8 +21,10 @@ are those the ROS twin stamps them with: states at t_0..t_N (``joint_states``,
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
-from collections.abc import Callable, Collection, Sequence
+import logging
+from collections.abc import Callable, Collection, Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -172,10 +174,13 @@ def predict(
     if steps < 1:
         raise InputError(f"a prediction needs at least one step of {dt:g} s, got {duration_s:g} s")
     rows: dict[str, list[np.ndarray]] = {name: [] for name in outputs}
-    if free:
-        _run_free(cfg, sensors, drive, kind, steps, models, rows)
-    else:
-        _run_clamped(cfg, sensors, drive, kind, steps, models, rows)
+    # A measured pressure's noise may cross the chain's rated pressure: the torque is then
+    # held (as documented there) without its warning in every prediction of a fit.
+    with _quiet("fishtail_twin.core.chain.model"):
+        if free:
+            _run_free(cfg, sensors, drive, kind, steps, models, rows)
+        else:
+            _run_clamped(cfg, sensors, drive, kind, steps, models, rows)
     t_states = np.arange(steps + 1) * (int(round(dt * 1e9)) * 1e-9)
     series = {}
     for name in outputs:
@@ -240,6 +245,17 @@ def _run_free(cfg, sensors, drive, kind, steps, models, rows) -> None:
             x = imu(body, imu_cfg.position_x_m, imu_cfg.gravity_m_s2)
             rows["imu"].append(models["imu"].push(x))
         _check(rows, k)
+
+
+@contextlib.contextmanager
+def _quiet(name: str) -> Iterator[None]:
+    log = logging.getLogger(name)
+    level = log.level
+    log.setLevel(logging.ERROR)
+    try:
+        yield
+    finally:
+        log.setLevel(level)
 
 
 def _check(rows: dict[str, list[np.ndarray]], k: int) -> None:

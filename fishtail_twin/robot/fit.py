@@ -255,7 +255,9 @@ class _Problem:
         self.last_jac = (u.copy(), jac)
         if not self.checked:
             self.checked = True
-            found = unidentifiable(jac, [p.key for p in self.params])
+            # one-sided differences carry relative errors of the order of their step: a
+            # singular value below it is indistinguishable from zero
+            found = unidentifiable(jac, [p.key for p in self.params], rcond=self.diff_step)
             if found is not None:
                 names, why = found
                 raise InputError(
@@ -312,6 +314,12 @@ def fit(
     problem = _Problem(cfg, sensors, params, su, chans, water, runner, options.diff_step, on_event)
     u0 = np.array([p.start for p in params]) / problem.scale
     interrupted, message, success, res = False, "", False, None
+    # The start and its Jacobian first, quietly: an unidentifiable parameter is refused
+    # before any progress is shown (least_squares then finds both runs done).
+    problem.on_event = None
+    problem.residuals(u0)
+    problem.jacobian(u0)
+    problem.evaluations, problem.jacobians, problem.on_event = 0, 0, on_event
     try:
         res = least_squares(
             problem.residuals,
@@ -339,7 +347,7 @@ def fit(
     jac = res.jac if res is not None else None
     if jac is None and problem.last_jac is not None and np.array_equal(problem.last_jac[0], u):
         jac = problem.last_jac[1]
-    notes = [f"not compared: {s}" for s in su.skipped]
+    notes = list(su.notes)
     if jac is not None:
         stats = statistics(np.asarray(jac) / problem.scale, residuals(chans, after))
         for p, v, se in zip(params, problem.theta(u), stats.std_error, strict=True):

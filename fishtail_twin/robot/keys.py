@@ -101,8 +101,15 @@ def parse_keys(text: str, base: Mapping[str, dict]) -> list[FitParameter]:
                 f"--params {key}: {axis.key} is {type(value).__name__}-valued; fit takes real "
                 "numbers (a factor on a list: KEY*, one element: KEY[i])"
             )
-        if any(p.axis.name == axis.name for p in out):
-            raise InputError(f"--params {key}: given twice")
+        for p in out:
+            if p.axis.key == axis.key and (
+                p.axis.scale
+                or axis.scale
+                or p.axis.index == axis.index
+                or None in (p.axis.index, axis.index)
+            ):
+                what = "given twice" if p.axis.name == axis.name else f"overlaps {p.key}"
+                raise InputError(f"--params {key}: {what} (each element once)")
         start = 1.0 if axis.scale else float(value)
         lo, hi = _bounds(_meta(axis.section, axis.path), node if axis.scale else value, axis.scale)
         out.append(FitParameter(key, axis, start, lo, hi, abs(start) if start else 1.0))

@@ -47,7 +47,7 @@ class Setup:
         outputs: the groups it predicts.
         raw: those read from the twin's ground-truth topics (no sensor model).
         free: the free-swimming fish.
-        skipped: groups left out, with why (for a note).
+        notes: what the user should know (groups left out and why, a clipped input).
     """
 
     recording: Recording
@@ -57,7 +57,7 @@ class Setup:
     outputs: tuple[str, ...]
     raw: frozenset[str]
     free: bool
-    skipped: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()
 
     def times(self, group: str) -> np.ndarray:
         """A group's sample times on the twin's axis, s."""
@@ -104,15 +104,17 @@ def setup(
         t_in = t_in - spec.latency_s
         values -= getattr(spec, "bias_pa", 0.0)
     drive = Drive(kind, t_in, values)
-    outputs, skipped = [], []
+    outputs, notes = [], []
     for group in series:
         if group == kind or (kind == "pressure" and group == "command"):
             continue
         if group == "imu" and not free:
-            skipped.append("imu (the clamped fish has no IMU motion; --free for a free run)")
+            notes.append(
+                "not compared: imu (the clamped fish does not move; --free for a free run)"
+            )
             continue
         if group in ("wrench", "hydro_wrench") and free:
-            skipped.append(f"{group} (the free fish has no clamp)")
+            notes.append(f"not compared: {group} (the free fish has no clamp)")
             continue
         outputs.append(group)
     if not outputs:
@@ -131,8 +133,14 @@ def setup(
             f"overlap the input {kind} ({a * 1e-9:.3f}..{b * 1e-9:.3f} s)"
         )
     duration = min(last, t_end)
+    rated = cfg.chain.rated_pressure_pa
+    if kind == "pressure" and float(np.max(np.abs(values))) > rated:
+        notes.append(
+            f"the measured pressure exceeds the chain's rated {rated:g} Pa (at "
+            f"{float(np.max(np.abs(values))):.6g} Pa): the twin holds the torque there"
+        )
     raw = frozenset(g for g in outputs if series[g].raw)
-    return Setup(recording, drive, origin, duration, tuple(outputs), raw, free, tuple(skipped))
+    return Setup(recording, drive, origin, duration, tuple(outputs), raw, free, tuple(notes))
 
 
 def channels(s: Setup, skip_s: float = 0.0, names: Sequence[str] | None = None) -> list:
