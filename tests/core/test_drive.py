@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from fishtail_twin.config import load_config, load_named_section
-from fishtail_twin.core.drive import Drive, prediction_spec, predict, run_prediction_spec
+from fishtail_twin.core.drive import Drive, predict, prediction_spec, run_prediction_spec
 from fishtail_twin.core.scenario import make_water
 from fishtail_twin.core.twin import Twin
 from fishtail_twin.errors import InputError
