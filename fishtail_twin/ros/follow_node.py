@@ -55,22 +55,10 @@ from fishtail_twin.core.swim.multibody import BodyMotion
 from fishtail_twin.errors import ConfigError
 from fishtail_twin.ros import convert, prebuilt, topics
 from fishtail_twin.ros.params import ConfigParameters
-from fishtail_twin.ros.sensors import SensorMessages
+from fishtail_twin.ros.sensors import RESIDUAL_NAMES, SensorMessages, residual_topic
 from fishtail_twin.ros.spin import run_node
 
 __all__ = ["FollowNode", "RESIDUAL_NAMES", "residual_topic", "main"]
-
-#: What can have a residual, and the message type of its measurement.
-RESIDUAL_NAMES = {
-    "joint_states": "sensor_msgs/msg/JointState",
-    "wrench": "geometry_msgs/msg/WrenchStamped",
-    "imu": "sensor_msgs/msg/Imu",
-}
-
-
-def residual_topic(namespace: str, name: str) -> str:
-    """``/fishtail/residual/NAME``."""
-    return f"{namespace.rstrip('/')}/residual/{name}"
 
 
 def _values(name: str, msg: Any) -> np.ndarray:

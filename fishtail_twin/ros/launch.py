@@ -201,8 +201,8 @@ class TwinLaunch:
 
     def _follow_args(self, topic: str, mapping: dict[str, str], free: bool) -> None:
         """``launch --follow``: the follow node's parameters; sim time in real time."""
-        from fishtail_twin.ros.follow_node import RESIDUAL_NAMES
         from fishtail_twin.ros.registry import FOLLOW_NODES
+        from fishtail_twin.ros.sensors import RESIDUAL_NAMES
 
         if not topic.startswith("/"):
             raise InputError(f"--follow {topic}: expected an absolute topic name (/robot/...)")

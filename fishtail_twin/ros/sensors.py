@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import array
 from collections.abc import Collection, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -36,6 +37,7 @@ from sensor_msgs.msg import FluidPressure, Imu, JointState
 from fishtail_twin.config import (
     ImuConfig,
     SensorsConfig,
+    TopicSpec,
     TwinConfig,
     load_config,
     load_named_section,
@@ -45,7 +47,16 @@ from fishtail_twin.core.sensors.signals import heading_quaternion
 from fishtail_twin.ros import topics
 from fishtail_twin.ros.convert import BODY_FRAME, joint_names
 
-__all__ = ["SensorStage", "SensorMessages", "OWNERS", "sensor_topics"]
+__all__ = [
+    "SensorStage",
+    "SensorMessages",
+    "OWNERS",
+    "RESIDUAL_NAMES",
+    "residual_topic",
+    "sensor_topics",
+    "sensor_counts",
+    "observed_topics",
+]
 
 #: Which node hosts which sensor.
 OWNERS: dict[str, tuple[str, ...]] = {
@@ -53,6 +64,35 @@ OWNERS: dict[str, tuple[str, ...]] = {
     "dynamics": ("joint_states", "imu"),
     "hydro": ("wrench",),
 }
+
+
+#: What ``launch --follow`` can publish a residual of, with its message type.
+RESIDUAL_NAMES = {
+    "joint_states": "sensor_msgs/msg/JointState",
+    "wrench": "geometry_msgs/msg/WrenchStamped",
+    "imu": "sensor_msgs/msg/Imu",
+}
+
+
+def residual_topic(namespace: str, name: str) -> str:
+    """``/fishtail/residual/NAME``: measured minus predicted (:mod:`.follow_node`)."""
+    return f"{namespace.rstrip('/')}/residual/{name}"
+
+
+def observed_topics(cfg: TwinConfig) -> dict[str, TopicSpec]:
+    """The topics of the twin meeting its robot, by name: the sensors stage's (from
+    ``sensors.yaml``, if the config directory has it) and the residuals; the Foxglove
+    bridge offers them beside ``topics.yaml``'s."""
+    out = {
+        residual_topic(cfg.topics.namespace, name): TopicSpec(
+            residual_topic(cfg.topics.namespace, name), kind, "reliable", "volatile", 50
+        )
+        for name, kind in RESIDUAL_NAMES.items()
+    }
+    if (Path(cfg.directory) / "sensors.yaml").exists():
+        sensors: SensorsConfig = load_named_section("sensors", cfg.directory)
+        out.update({spec.topic.name: spec.topic for spec in sensors.specs().values()})
+    return out
 
 
 def _stamp(header: Any, ns: int) -> None:

@@ -61,8 +61,8 @@ def test_a_recording_against_itself_and_shifted(robot_bag, twin_config, tmp_path
 
 def test_against_the_twin_with_a_plot(robot_bag, twin_config, tmp_path, capsys):
     fig = tmp_path / "cmp.png"
-    code, s, _ = compare(capsys, str(robot_bag), "--twin", "--config", str(twin_config),
-                         "--water", "standin", "--plot", str(fig), "--topics", "joint_states")  # fmt: skip
+    args = ["--config", str(twin_config), "--water", "standin", "--plot", str(fig)]
+    code, s, _ = compare(capsys, str(robot_bag), "--twin", *args, "--topics", "joint_states")
     assert code == 0 and fig.stat().st_size > 10_000
     assert sorted(s["channels"]) == [f"joint_states.joint_{i}" for i in range(1, 5)]
     # the robot is stiffer (x 1.15) and stronger (x 1.12) than the twin: it swings more

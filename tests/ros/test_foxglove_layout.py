@@ -13,6 +13,7 @@ from fishtail_twin.ros.foxglove.layout import (
     layout_topics,
 )
 from fishtail_twin.ros.foxglove.node import twin_topics
+from fishtail_twin.ros.sensors import observed_topics
 
 CFG = load_config()
 
@@ -28,6 +29,7 @@ def test_layout_names_only_topics_the_twin_or_the_bridge_publish():
     doc = json.loads(DEFAULT_PATH.read_text())
     named = layout_topics(doc)
     published = set(twin_topics(CFG.topics, CFG.robot.n_links)) | BRIDGE_CHANNELS
+    published |= set(observed_topics(CFG))  # the sensors' and launch --follow's residuals
     assert named, "the layout names no topic"
     assert named <= published, named - published
     t = CFG.topics
@@ -57,3 +59,4 @@ def test_layout_names_only_topics_the_twin_or_the_bridge_publish():
     assert f"{t.pressure.name}.fluid_pressure" in values
     assert {f"{t.joint_states.name}.position[{i}]" for i in range(CFG.robot.n_links)} <= values
     assert f"raw:{w}" in values and "3d:/fishtail/foxglove/scene" in values
+    assert "/fishtail/residual/joint_states.position[3]" in values  # the residual panel

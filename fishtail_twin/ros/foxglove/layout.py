@@ -3,7 +3,9 @@
 Left, the 3D panel in ``fish_body`` showing the bridge's scene (panels coloured by Cp,
 wake by doublet strength, the tail's centre line) and the link frames; right, plots
 against sim time (each series' ``header.stamp``) of thrust and side force, pump pressure
-and the joint angles, and a raw-messages panel on the wrench. Topic names come from
+and the joint angles, the residuals of a robot the twin follows (``launch --follow``:
+measured minus predicted joint angles and load-cell forces; empty otherwise), and a
+raw-messages panel on the wrench. Topic names come from
 ``topics.yaml``, so ``fishtail-twin layout --config DIR`` makes the layout of a renamed
 twin. :func:`layout_topics` lists every topic a layout names (the tests check them).
 """
@@ -19,6 +21,7 @@ import foxglove.layouts as fl
 
 from fishtail_twin.config import TopicsConfig
 from fishtail_twin.ros.foxglove.bridge import SCENE_TOPIC, TRANSFORMS_TOPIC
+from fishtail_twin.ros.sensors import residual_topic
 
 __all__ = [
     "build_layout",
@@ -96,12 +99,26 @@ def build_layout(topics: TopicsConfig, n_links: int) -> fl.Layout:
             for i in range(n_links)
         ],
     )
+    js_res = residual_topic(topics.namespace, "joint_states")
+    cell_res = residual_topic(topics.namespace, "wrench")
+    residuals = _plot(
+        "residual: robot - twin (launch --follow)",
+        "rad, N",
+        [
+            _series(f"{js_res}.position[{i}]", f"joint_{i + 1}", colors[i % 6])
+            for i in range(n_links)
+        ]
+        + [
+            _series(f"{cell_res}.wrench.force.x", "load cell x", colors[4]),
+            _series(f"{cell_res}.wrench.force.y", "load cell y", colors[5]),
+        ],
+    )
     raw = fl.RawMessagesPanel(
         title="wrench", config=fl.RawMessagesConfig(topic_path=wrench, expansion="all")
     )
     right = fl.SplitContainer(
         direction="column",
-        items=[fl.SplitItem(proportion=1, content=p) for p in (forces, pressure, angles)]
+        items=[fl.SplitItem(proportion=1, content=p) for p in (forces, pressure, angles, residuals)]
         + [fl.SplitItem(proportion=0.8, content=raw)],
     )
     return fl.Layout(

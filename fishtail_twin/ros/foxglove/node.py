@@ -74,7 +74,12 @@ class FoxgloveNode(Node):
         ConfigError / InputError: a bad parameter, an unknown topic, or a port in use.
     """
 
-    def __init__(self, namespace: str = "/fishtail", **kwargs: Any):
+    def __init__(
+        self,
+        namespace: str = "/fishtail",
+        extra_topics: dict[str, TopicSpec] | None = None,
+        **kwargs: Any,
+    ):
         # No parameter services: nothing here changes at run time, and every waitable less
         # makes each executor spin (one per forwarded message) cheaper.
         kwargs.setdefault("start_parameter_services", False)
@@ -83,7 +88,7 @@ class FoxgloveNode(Node):
         robot = ConfigParameters(self, RobotConfig).config
         self.config = ConfigParameters(self, FoxgloveConfig).config
         self.declare_parameter("topics", Parameter.Type.STRING_ARRAY)
-        self.specs = twin_topics(t, robot.n_links)
+        self.specs = twin_topics(t, robot.n_links) | (extra_topics or {})
         try:
             subset = self.get_parameter("topics").value or []
         except Exception:  # ParameterUninitializedException: not given
@@ -186,4 +191,7 @@ def main(args: Sequence[str] | None = None, cfg: TwinConfig | None = None) -> in
     """Run the bridge node (``args``: ROS arguments)."""
     base = cfg or load_config()
     load_named_section("foxglove", base.directory)  # a missing or bad foxglove.yaml: one-line error
-    return run_node(lambda: FoxgloveNode(base.topics.namespace), args)
+    from fishtail_twin.ros.sensors import observed_topics
+
+    extra = observed_topics(base)  # the sensors stage's topics and launch --follow's residuals
+    return run_node(lambda: FoxgloveNode(base.topics.namespace, extra), args)
