@@ -43,28 +43,33 @@ def plot_channels(
     curves: Sequence[tuple[str, dict[str, tuple[np.ndarray, np.ndarray]], str]],
     title: str,
     measured_label: str = "measured",
+    zoom_s: float = 3.0,
 ) -> Path:
-    """One panel per channel of ``names``: the measured samples (grey) and each curve
-    (label, {channel: (t, y)}, matplotlib line style) over them."""
+    """One row per channel of ``names``: the whole run (left) and its last ``zoom_s``
+    seconds (right), the measured samples (grey) and each curve (label,
+    {channel: (t, y)}, matplotlib line style) over them."""
     n = len(names)
-    cols = 1 if n <= 3 else 2
-    rows = int(np.ceil(n / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(7.5 * cols, 2.1 * rows + 0.8), squeeze=False)
-    for ax, name in zip(axes.flat, names, strict=False):
+    fig, axes = plt.subplots(
+        n, 2, figsize=(13, 1.9 * n + 0.8), squeeze=False, gridspec_kw={"width_ratios": [2.2, 1]}
+    )
+    for row, name in zip(axes, names, strict=True):
         t, y = measured[name]
-        ax.plot(t, y, ".", ms=2, color="0.55", label=measured_label)
-        for label, series, style in curves:
-            if name in series:
-                tc, yc = series[name]
-                ax.plot(tc, yc, style, lw=1.1, label=label)
+        end = float(t[-1]) if t.size else 0.0
+        for ax, lo in zip(row, (-np.inf, end - zoom_s), strict=True):
+            w = t >= lo
+            ax.plot(t[w], y[w], ".", ms=2.5 if lo > -np.inf else 1.5, color="0.55",
+                    label=measured_label)  # fmt: skip
+            for label, series, style in curves:
+                if name in series:
+                    tc, yc = series[name]
+                    wc = tc >= lo
+                    ax.plot(tc[wc], yc[wc], style, lw=1.1, label=label)
+            ax.grid(alpha=0.3)
         u = unit(name)
-        ax.set_ylabel(f"{name}\n[{u}]" if u else name, fontsize=8)
-        ax.grid(alpha=0.3)
-    for ax in list(axes.flat)[n:]:
-        ax.set_visible(False)
-    for ax in axes[-1]:
-        ax.set_xlabel("time [s]")
-    axes.flat[0].legend(loc="upper right", fontsize=7, frameon=False, ncol=1 + len(curves))
+        row[0].set_ylabel(f"{name}\n[{u}]" if u else name, fontsize=8)
+    axes[-1][0].set_xlabel("time [s]")
+    axes[-1][1].set_xlabel(f"time [s], the last {zoom_s:g} s")
+    axes[0][0].legend(loc="upper right", fontsize=7, frameon=False, ncol=1 + len(curves))
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return _save(fig, path)

@@ -45,6 +45,11 @@ def run(args: argparse.Namespace) -> int:
     from fishtail_twin.robot.report import finite
 
     cfg, sensors, rec = load_inputs(args, args.bag)
+    if args.twin and not args.json:
+        water = args.water or cfg.hydro.model
+        print(
+            f"compare: re-running the twin ({water} water) on {args.bag}'s input", file=sys.stderr
+        )
     if args.twin:
         result = compare_twin(
             rec, cfg, sensors, args.input, args.free, args.water, args.skip, args.topics

@@ -77,6 +77,8 @@ class TwinLaunch:
             node in the pump's place, :mod:`fishtail_twin.ros.follow_node`).
         follow_map: NAME -> the robot's topic of each measurement to publish a residual
             of (``joint_states``, ``wrench``, ``imu``).
+        follow_timeout_s: how long, once the twin is up, to wait for the robot's first
+            pressure sample before giving up.
         collect: topic names whose raw payloads are kept in ``result.messages``.
         log_dir: where the node logs go (default: a new directory under ROS_LOG_DIR or
             ~/.ros/log; the newest 5 such are kept, see :mod:`.launch_logs`).
@@ -105,6 +107,7 @@ class TwinLaunch:
         sensors: bool = False,
         follow: str | None = None,
         follow_map: dict[str, str] | None = None,
+        follow_timeout_s: float = 300.0,
         collect: Sequence[str] = (),
         log_dir: str | os.PathLike | None = None,
         startup_timeout_s: float = 30.0,
@@ -138,6 +141,8 @@ class TwinLaunch:
         if free:
             self.node_args.setdefault("dynamics", []).extend(["-p", "mode:=free"])
         self.follow = follow
+        self.follow_timeout_s = follow_timeout_s
+        self._waiting_for_robot = False
         self.twin_nodes = TWIN_NODES
         self._residual_topics: list[str] = []
         if follow is not None:
@@ -344,6 +349,19 @@ class TwinLaunch:
             found = self._node.missing(wanted_nodes, self.record is not None, foxglove_ready)
             if found is None:
                 return
+            if self.follow is not None and found == f"topics ['{self.follow} (no message yet)']":
+                # the twin is up; the robot may come later: wait for it (at most
+                # follow_timeout_s), saying so once
+                if not self._waiting_for_robot:
+                    self._waiting_for_robot = True
+                    deadline = max(deadline, time.monotonic() + self.follow_timeout_s)
+                    if self.echo:
+                        print(
+                            f"fishtail-twin launch: the twin is up; waiting for the robot's "
+                            f"pressure on {self.follow}",
+                            file=sys.stderr,
+                            flush=True,
+                        )
             missing = found
         if self.echo:
             for name, st in self.result.nodes.items():
