@@ -12,10 +12,10 @@ with the panel method, each against a recording made with the same water; then t
 with the three (driven by the pump command), stand-in. Wall time from the start of the
 engine to the result, numba warm-up included.
 
-**Follow.** A 30 s stand-in recording of the twin's own parameters is replayed on
-``/robot/...`` in real time (``fishtail-twin replay``) while ``launch --follow`` runs the
-twin beside it for 20 s: the largest lag behind the wall clock after the first 2 s (the
-start-up steps), and the residuals' RMS against the sensors' noise.
+**Follow.** A 32 s recording of the twin's own parameters is replayed on ``/robot/...``
+in real time (``fishtail-twin replay``) while ``launch --follow`` runs the twin beside it
+for 22 s, with each water model: the largest lag behind the wall clock after the first
+2 s (the start-up steps), and the residuals' RMS against the sensors' noise.
 """
 
 from __future__ import annotations
@@ -68,12 +68,12 @@ def _fit(work: Path, water: str, keys: str, duration: float) -> tuple[dict, floa
     return rows, wall, res
 
 
-def _follow(work: Path, follow_s: float) -> str:
+def _follow(work: Path, follow_s: float, water: str) -> str:
     from fishtail_twin.config import config_variant
     from fishtail_twin.ros.launch import launch_twin
 
-    config = config_variant(work / "follow_config", hydro={"model": "standin"})
-    robot = work / "robot_bag"
+    config = config_variant(work / f"follow_config_{water}", hydro={"model": water})
+    robot = work / f"robot_bag_{water}"
     r = launch_twin(config, follow_s + 10.0, record=str(robot), sensors=True, echo=False)
     if not r.ok:
         return f"- follow: not measured, the robot recording failed: {r.message}"
@@ -94,7 +94,7 @@ def _follow(work: Path, follow_s: float) -> str:
             config,
             follow="/robot/pressure",
             follow_map={"joint_states": "/robot/joint_states"},
-            record=str(work / "followed"),
+            record=str(work / f"followed_{water}"),
             echo=False,
         ) as twin:
             twin.start()
@@ -113,10 +113,10 @@ def _follow(work: Path, follow_s: float) -> str:
     # progress after 2 s
     w_ref, t_ref = lags[0] if lags else (w0, s0)
     after = max((w - w_ref) - (t - t_ref) for w, t in lags) if lags else float("nan")
-    rms = _residual_rms(work / "followed")
+    rms = _residual_rms(work / f"followed_{water}")
     sigma = load_named_section("sensors", config).joint_states.noise_std_rad
     return (
-        f"- follow (stand-in, 3 node processes + the recorder, the robot replayed at 1x): "
+        f"- follow ({water}, 3 node processes + the recorder, the robot replayed at 1x): "
         f"{follow_s - 2.0:g} s of sim time in {wall:.2f} s of wall time after the first 2 s "
         f"(real-time factor {(follow_s - s0) / wall:.3f}); largest lag behind the wall clock "
         f"{1e3 * max(after, 0.0):.0f} ms after the first 2 s ({1e3 * lag_start:.0f} ms in "
@@ -171,7 +171,9 @@ def run(quick: bool = False) -> str:
                     f"| {water if i == 0 else ''} | `{key}` | {v:.5g} | {truth:g} | {err} | {sef} "
                     f"| {'yes' if abs(v - truth) <= 2 * se else '**no**'} {tail}"
                 )
-        lines += ["", _follow(work, 8.0 if quick else 22.0)]
+        lines += [""]
+        for water in ("standin", "panel"):
+            lines.append(_follow(work, 8.0 if quick else 22.0, water))
     lines += ["", f"_Load average (1 min) {load0:.1f} at the start, {os.getloadavg()[0]:.1f} "
               "at the end (2 cores)._"]  # fmt: skip
     return "\n".join(lines)

@@ -58,6 +58,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--max-runs", type=int, default=40, metavar="N", help="residual evaluations at most (40)"
     )
     parser.add_argument(
+        "--input-noise-runs",
+        type=int,
+        default=12,
+        metavar="K",
+        help="runs at the solution with more of the measured input's noise, for the share of "
+        "the standard errors it makes (default 12; 0: none)",
+    )
+    parser.add_argument(
         "--out",
         metavar="DIR",
         default="out/fit",
@@ -110,6 +118,11 @@ class _Progress:
         self.bar.update(1)
 
     def on_event(self, event: dict) -> None:
+        if event["kind"] == "input_noise":
+            self.say(
+                f"{event['runs']} runs with more of the input's noise ({event['sigma']:.3g}) "
+                "for its share of the standard errors"
+            )
         if event["kind"] != "residual":
             return
         self.n += 1
@@ -136,6 +149,8 @@ def run(args: argparse.Namespace) -> int:
     cfg, sensors, rec = load_inputs(args, args.bag)
     if args.max_runs < 2:
         raise InputError(f"--max-runs must be >= 2, got {args.max_runs}")
+    if args.input_noise_runs < 0:
+        raise InputError(f"--input-noise-runs must be >= 0, got {args.input_noise_runs}")
     engine = _engine(args)
     out = Path(args.out)
     keys = [k.strip() for k in args.params.split(",") if k.strip()]
@@ -148,6 +163,7 @@ def run(args: argparse.Namespace) -> int:
         skip_s=args.skip,
         channels=args.channels,
         max_runs=args.max_runs,
+        input_noise_runs=args.input_noise_runs,
     )
     with tempfile.TemporaryDirectory(prefix="fishtail_fit_") as scratch:
         cache = ResultCache(scratch if args.no_cache else out / "runs")
@@ -203,11 +219,15 @@ def summary_lines(s: dict) -> list[str]:
         f"reduced chi-square {chi2}",
     ]
     se = s["std_error"] or {}
+    white, noisy = s["std_error_white"] or {}, s["std_error_input_noise"] or {}
     for key, value in s["params"].items():
         err = se.get(key)
         pm = f" +- {err:.3g}" if err is not None else ""
         rel = f" ({100 * err / abs(value):.2g} %)" if err is not None and value else ""
-        lines.append(f"  {key} = {value:.6g}{pm}{rel}  (start {s['start'][key]:.6g})")
+        parts = ""
+        if key in noisy:
+            parts = f"; white {white[key]:.2g}, input noise {noisy[key]:.2g}"
+        lines.append(f"  {key} = {value:.6g}{pm}{rel}  (start {s['start'][key]:.6g}{parts})")
     if s["correlation"] and len(s["params"]) > 1:
         keys = s["correlation"]["keys"]
         lines.append("  correlation:")

@@ -12,8 +12,9 @@
 * :func:`statistics`: from the weighted Jacobian J at the solution, the covariance
   s^2 (J^T J)^-1 with s^2 = chi^2 / (m - p), the reduced chi-square, which is 1 when the
   noise levels are right and the model fits (Seber & Wild, sec. 2.1.2, eq. 2.21; the
-  scaling scipy's ``curve_fit`` applies with ``absolute_sigma=False``), the standard
-  errors and the correlation matrix.
+  scaling scipy's ``curve_fit`` applies with ``absolute_sigma=False``), plus the part a
+  noisy input adds (:func:`input_noise_covariance`), the standard errors and the
+  correlation matrix.
 * :func:`unidentifiable`: the parameters the data cannot determine: a Jacobian column
   that is zero (the parameter changes no output) or a set of columns that is (nearly)
   linearly dependent (the smallest singular value of the column-normalised Jacobian
@@ -98,34 +99,61 @@ def rms(
 
 @dataclass(frozen=True)
 class FitStatistics:
-    """Standard errors (p,), correlation (p, p), covariance (p, p), reduced chi-square."""
+    """The fit's uncertainty: standard errors (p,), correlation and covariance (p, p),
+    the covariance's parts (white residuals; the input's noise, or None), the reduced
+    chi-square and the degrees of freedom."""
 
     std_error: np.ndarray
     correlation: np.ndarray
     covariance: np.ndarray
+    covariance_white: np.ndarray
+    covariance_input: np.ndarray | None
     chi2_reduced: float
     dof: int
 
 
-def statistics(jac: np.ndarray, res: np.ndarray) -> FitStatistics:
-    """The fit's statistics from the weighted Jacobian ``jac`` (m, p) (derivatives of the
-    weighted residuals by the parameters, in their own units) and the residuals ``res``."""
-    m, p = jac.shape
-    dof = max(m - p, 1)
-    chi2 = float(res @ res) / dof
-    # (J^T J)^-1 through the SVD (pinv for a rank-deficient J, which unidentifiable()
-    # reports first)
+def _normal_inverse(jac: np.ndarray) -> np.ndarray:
+    """(J^T J)^-1 through the SVD (the pseudo-inverse of a rank-deficient J, which
+    :func:`unidentifiable` reports first)."""
     _, s, vt = np.linalg.svd(jac, full_matrices=False)
     inv = np.zeros_like(s)
     keep = s > s[0] * 1e-12 if s.size else s.astype(bool)
     inv[keep] = 1.0 / s[keep] ** 2
-    cov = (vt.T * inv) @ vt * chi2
+    return (vt.T * inv) @ vt
+
+
+def input_noise_covariance(jac: np.ndarray, shifts: Sequence[np.ndarray]) -> np.ndarray:
+    """The parameters' covariance from their input's noise, by simulation.
+
+    A twin driven by a measured input is driven by its noise too (errors in variables:
+    Seber & Wild, ch. 10). ``shifts`` are the changes dr_k of the weighted residuals when
+    the twin is driven by the input plus another draw of its noise; each moves the
+    least-squares solution by dtheta_k = -(J^T J)^-1 J^T dr_k (to first order), and the
+    noise already in the input moves it alike, so cov = mean_k dtheta_k dtheta_k^T."""
+    if not shifts:
+        return np.zeros((jac.shape[1], jac.shape[1]))
+    moves = np.array([-_normal_inverse(jac) @ (jac.T @ dr) for dr in shifts])
+    return moves.T @ moves / len(shifts)
+
+
+def statistics(
+    jac: np.ndarray, res: np.ndarray, input_cov: np.ndarray | None = None
+) -> FitStatistics:
+    """The fit's statistics from the weighted Jacobian ``jac`` (m, p) (derivatives of the
+    weighted residuals by the parameters, in their own units) and the residuals ``res``:
+    the classical s^2 (J^T J)^-1, plus ``input_cov`` (:func:`input_noise_covariance`)
+    when the input is noisy."""
+    m, p = jac.shape
+    dof = max(m - p, 1)
+    chi2 = float(res @ res) / dof
+    white = _normal_inverse(jac) * chi2
+    cov = white if input_cov is None else white + input_cov
     se = np.sqrt(np.maximum(np.diag(cov), 0.0))
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = cov / np.outer(se, se)
     corr[~np.isfinite(corr)] = 0.0
     np.fill_diagonal(corr, 1.0)
-    return FitStatistics(se, corr, cov, chi2, dof)
+    return FitStatistics(se, corr, cov, white, input_cov, chi2, dof)
 
 
 def unidentifiable(

@@ -15,6 +15,13 @@ in a :class:`~fishtail_twin.core.sweep_cache.ResultCache` under its key, so a fi
 interrupted with Ctrl-C keeps its runs (and writes its best point so far), and the same
 command run again goes through them without recomputing.
 
+The standard errors are the classical s^2 (J^T J)^-1 plus what the measured input's own
+noise adds: the twin is driven by it (errors in variables), which colours the residuals
+at the structure's wet mode, so the classical errors alone come out too small (by
+1.6-1.9 times in repeated synthetic fits); ``input_noise_runs`` more runs at the
+solution, each with another draw of that noise, measure it
+(:func:`fishtail_twin.core.identify.input_noise_covariance`).
+
 Before the first step the Jacobian is checked: a parameter with no effect on the outputs,
 or parameters whose effects are linearly dependent, are named and refused
 (:func:`fishtail_twin.core.identify.unidentifiable`, exit code 2).
@@ -23,6 +30,7 @@ or parameters whose effects are linearly dependent, are named and refused
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -35,6 +43,8 @@ from fishtail_twin.core.drive import prediction_spec, run_prediction_spec
 from fishtail_twin.core.identify import (
     Channel,
     FitStatistics,
+    input_noise_covariance,
+    noise_std,
     residuals,
     rms,
     statistics,
@@ -63,6 +73,9 @@ class FitOptions:
         channels: ``group.channel`` names to fit (default: every compared channel).
         max_runs: the optimizer's limit on residual evaluations.
         diff_step: the relative step of the one-sided differences.
+        input_noise_runs: runs at the solution, each with another draw of the measured
+            input's noise, for the part of the standard errors the input's noise makes
+            (:func:`fishtail_twin.core.identify.input_noise_covariance`); 0: none.
     """
 
     water: str | None = None
@@ -72,6 +85,7 @@ class FitOptions:
     channels: Sequence[str] | None = None
     max_runs: int = 40
     diff_step: float = 1e-4
+    input_noise_runs: int = 12
 
 
 @dataclass
@@ -90,6 +104,7 @@ class FitResult:
     before: Prediction
     after: Prediction
     config_after: dict[str, dict]
+    jacobian: np.ndarray | None
     runs: int
     cached_runs: int
     evaluations: int
@@ -282,6 +297,35 @@ class _Problem:
         )
 
 
+def _input_noise_shifts(
+    problem: _Problem, u: np.ndarray, r_after: np.ndarray, runs: int
+) -> list[np.ndarray]:
+    """The residuals' changes at ``u`` when the twin is driven by the input plus ``runs``
+    more draws of the input's own noise level (estimated from it, white; seeded, so the
+    fit repeats); none for a clean input (a logged command)."""
+    su = problem.su
+    drive = su.drive
+    sigma = noise_std(drive.values)
+    if not sigma > 1e-9 * float(np.ptp(drive.values)):
+        return []
+    rng = np.random.default_rng(0)
+    drives = [
+        dataclasses.replace(drive, values=drive.values + sigma * rng.standard_normal(drive.t.size))
+        for _ in range(runs)
+    ]
+    cfg = config_from_spec({"config": problem.config(u)})
+    specs = [
+        prediction_spec(
+            cfg, problem.sensors, d, su.duration_s, su.outputs, problem.water, su.free, su.raw
+        )
+        for d in drives
+    ]
+    if problem.on_event:
+        problem.on_event({"kind": "input_noise", "runs": runs, "sigma": sigma})
+    records = problem.runner.run(specs)
+    return [residuals(problem.chans, _prediction(r, su.outputs)) - r_after for r in records]
+
+
 def fit(
     recording: Recording,
     cfg: TwinConfig,
@@ -348,8 +392,20 @@ def fit(
     if jac is None and problem.last_jac is not None and np.array_equal(problem.last_jac[0], u):
         jac = problem.last_jac[1]
     notes = list(su.notes)
+    if res is not None and not res.success:
+        notes.append(f"the optimizer stopped before converging ({message}); raise --max-runs")
+    if res is not None and np.any(res.active_mask):
+        at = [p.key for p, a in zip(params, res.active_mask, strict=True) if a]
+        notes.append(f"at a bound of its range: {', '.join(at)} (its standard error is not one)")
+    jac_theta = None
     if jac is not None:
-        stats = statistics(np.asarray(jac) / problem.scale, residuals(chans, after))
+        jac_theta = np.asarray(jac) / problem.scale
+        r_after = residuals(chans, after)
+        input_cov = None
+        if not interrupted and options.input_noise_runs > 0:
+            shifts = _input_noise_shifts(problem, u, r_after, options.input_noise_runs)
+            input_cov = input_noise_covariance(jac_theta, shifts) if shifts else None
+        stats = statistics(jac_theta, r_after, input_cov)
         for p, v, se in zip(params, problem.theta(u), stats.std_error, strict=True):
             if se > abs(v):
                 notes.append(f"{p.key} is poorly determined: standard error {se:.3g} > |value|")
@@ -366,6 +422,7 @@ def fit(
         before=before,
         after=after,
         config_after=problem.config(u),
+        jacobian=jac_theta,
         runs=runner.runs,
         cached_runs=runner.cached,
         evaluations=problem.evaluations,

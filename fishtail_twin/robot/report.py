@@ -2,9 +2,10 @@
 
 ``fit_summary`` is the ``--json`` object: ``params`` (KEY -> value; a factor for a
 ``KEY*``), ``std_error``, ``rms_before`` / ``rms_after`` (channel -> RMS of measured
-minus twin, SI), ``config_dir`` (the fitted params directory), and more: the start
-values, the correlation matrix, the noise levels, the reduced chi-square, the input and
-outputs, the run counts and time, notes.
+minus twin, SI), ``config_dir`` (the fitted params directory), and more: the standard
+errors' parts (``std_error_white``: white residuals; ``std_error_input_noise``: the
+measured input's noise), the start values, the correlation matrix, the noise levels, the
+reduced chi-square, the input and outputs, the run counts and time, notes.
 
 The params directory is a copy of the ``--config`` directory whose changed files are
 rewritten with the fitted values (their comments then give way to a header naming the
@@ -49,6 +50,10 @@ def fit_summary(result: FitResult, bag: str, water: str, config_dir: str | None)
         {
             "params": dict(zip(keys, result.values.tolist(), strict=True)),
             "std_error": dict(zip(keys, st.std_error.tolist(), strict=True)) if st else None,
+            "std_error_white": _se(keys, st.covariance_white) if st else None,
+            "std_error_input_noise": (
+                _se(keys, st.covariance_input) if st and st.covariance_input is not None else None
+            ),
             "rms_before": result.rms_before,
             "rms_after": result.rms_after,
             "config_dir": config_dir,
@@ -73,6 +78,10 @@ def fit_summary(result: FitResult, bag: str, water: str, config_dir: str | None)
             "notes": result.notes,
         }
     )
+
+
+def _se(keys: list[str], cov: np.ndarray) -> dict[str, float]:
+    return dict(zip(keys, np.sqrt(np.maximum(np.diag(cov), 0.0)).tolist(), strict=True))
 
 
 def write_params_dir(result: FitResult, base_dir: str, out: Path, bag: str) -> Path:
