@@ -38,13 +38,18 @@ _SEPARATOR = "=" * 80 + "\n"
 _STAMP_TYPES = frozenset({"std_msgs/Header", "builtin_interfaces/Time"})
 
 
+#: This package's own ``share``: definitions of types no wheel installs (``tf2_msgs``'s
+#: ``TFMessage``, :mod:`fishtail_twin.ros.description.tfmsg`).
+OWN_SHARE = Path(__file__).resolve().parents[1] / "description" / "share"
+
+
 def share_dirs() -> list[Path]:
-    """``share`` directories searched, in order: ``$AMENT_PREFIX_PATH`` entries, then the venv."""
+    """``share`` directories searched, in order: ``$AMENT_PREFIX_PATH`` entries, the venv,
+    then this package's own (:data:`OWN_SHARE`)."""
     prefixes = [p for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
     prefixes.append(sys.prefix)
     out: list[Path] = []
-    for prefix in prefixes:
-        share = Path(prefix) / "share"
+    for share in [Path(prefix) / "share" for prefix in prefixes] + [OWN_SHARE]:
         if share.is_dir() and share not in out:
             out.append(share)
     return out
