@@ -24,11 +24,18 @@ from fishtail_twin.cli._common import add_config_argument
 from fishtail_twin.ros.registry import NODES, params_files
 
 COMMAND = "node"
-HELP = "run one node of the twin (pump, dynamics, hydro, recorder, foxglove) in this process"
+HELP = (
+    "run one node of the twin (pump, dynamics, hydro, recorder, foxglove) in this process; "
+    "node list | node info NODE: the nodes on the domain, as ros2 node list / info"
+)
+#: ``node list`` and ``node info NODE`` (``ros2 node``), :mod:`fishtail_twin.cli._node_graph`.
+GRAPH_VERBS = ("list", "info")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("name", choices=sorted(NODES), help="which node")
+    parser.add_argument(
+        "name", choices=sorted(NODES) + list(GRAPH_VERBS), help="which node, or list / info"
+    )
     add_config_argument(parser)
     parser.add_argument(
         "ros_args",
@@ -84,6 +91,10 @@ def as_parameters(ns: argparse.Namespace) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.name in GRAPH_VERBS:
+        from fishtail_twin.cli._node_graph import run_graph_verb
+
+        return run_graph_verb(args.name, args.config, args.ros_args)
     from fishtail_twin.config import load_config
     from fishtail_twin.errors import InputError
     from fishtail_twin.ros.args import parse_own_args, split_ros_args, without_param_overrides
