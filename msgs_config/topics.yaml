@@ -13,10 +13,12 @@
     # wake panels by doublet strength mu; both saturate at the limits. U_ref = 0.2 m/s is
     # about the fin's peak speed at 300 kPa and 1 Hz (2 pi f x 2.5 cm); set it to the towing
     # speed for the textbook Cp of a towed fish. Default run (300 kPa, still water, cycles
-    # 2-3): |Cp| median 0.02, 90th percentile 0.7, 99th 1.6; |mu| at most 0.0093 m^2/s.
+    # 2-3): |Cp| median 0.02, 90th percentile 0.7, 99th 1.6; wake |mu| median 9.5e-4,
+    # 90th percentile 2.1e-3, at most 4.0e-3 m^2/s (t = 2-4 s), so the wake saturates near
+    # its 90th percentile and its alternating vortices show.
     markers_reference_speed_m_s: 0.2
     markers_cp_limit: 1.0
-    markers_mu_limit_m2_s: 0.01
+    markers_mu_limit_m2_s: 0.002
     pressure:
       {name: /fishtail/pump/pressure, type: sensor_msgs/msg/FluidPressure,
        reliability: reliable, durability: transient_local, depth: 50}
@@ -62,3 +64,8 @@
     body_state:
       {name: /fishtail/dynamics/body_state, type: std_msgs/msg/Float64MultiArray,
        reliability: reliable, durability: transient_local, depth: 50}
+    # The tail's URDF (fishtail_twin/ros/description/urdf.py), published once by the
+    # launcher, latched; the recorder writes it into every bag.
+    robot_description:
+      {name: /robot_description, type: std_msgs/msg/String,
+       reliability: reliable, durability: transient_local, depth: 1}

@@ -299,6 +299,7 @@ class TopicsConfig(Section):
     run_until: TopicSpec = param("", "lockstep control: advance sim time to this (s)")
     odom: TopicSpec = param("", "free mode: pose and twist of fish_body in world (odometry)")
     body_state: TopicSpec = param("", "free mode, lockstep extra: body X, Y, psi and rates")
+    robot_description: TopicSpec = param("", "the tail's URDF (std_msgs/String), from the launcher")
 
     def specs(self) -> list[TopicSpec]:
         """Every topic of the file, in the file's order."""

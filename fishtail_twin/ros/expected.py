@@ -12,6 +12,9 @@ run of N steps, t_k = k dt for k = 0..N, with t_N the run limit:
 * ``run_until``: the launcher's one command.
 * free swimming (the dynamics node's ``mode: free``): per state also ``dynamics/body_state``
   and ``odom``.
+* ``robot_description``: the launcher's one URDF; and what the recorder derives
+  (:mod:`fishtail_twin.ros.description.bag_frames`): ``/tf`` per joint state (and per
+  odometry message), ``/tf_static`` once.
 
 So the last step N publishes its state, the pump's p(t_N) (answer to the clock t_N sent
 at step N-1) and the hydro loads at t_N, markers if due, and no clock. The launcher stops
@@ -25,6 +28,7 @@ from __future__ import annotations
 import os
 
 from fishtail_twin.config import TwinConfig
+from fishtail_twin.ros.description.bag_frames import TF_STATIC_TOPIC, TF_TOPIC
 from fishtail_twin.ros.launch_result import RecordingSummary
 
 __all__ = ["expected_counts", "marker_count", "recording_summary"]
@@ -63,6 +67,9 @@ def expected_counts(cfg: TwinConfig, steps: int, free: bool = False) -> dict[str
         counts[f"{t.hydro_link_wrench.name}/link_{i + 1}"] = states
     if free:
         counts[t.body_state.name] = counts[t.odom.name] = states
+    counts[t.robot_description.name] = 1
+    counts[TF_TOPIC] = states * (2 if free else 1)
+    counts[TF_STATIC_TOPIC] = 1
     return counts
 
 

@@ -1,6 +1,7 @@
 """The launcher's own node: it starts sim time, follows it, and checks the graph is up.
 
-:class:`LauncherNode` publishes ``run_until``, follows the run on ``hydro/wrench`` (the
+:class:`LauncherNode` publishes the tail's URDF on ``/robot_description`` (latched) and
+``run_until``, follows the run on ``hydro/wrench`` (the
 last message of each step: the thrust and the latest sim time), keeps the raw payloads of
 the topics it is asked to collect, and answers :meth:`LauncherNode.missing`: what of the
 twin's graph is not up yet (nodes, handshake topics with their publisher and subscriber,
@@ -17,6 +18,7 @@ from rclpy.node import Node
 from fishtail_twin.config import TwinConfig
 from fishtail_twin.errors import InputError
 from fishtail_twin.ros import convert, topics
+from fishtail_twin.ros.description.publisher import publish_robot_description
 
 __all__ = ["LauncherNode"]
 
@@ -57,6 +59,7 @@ class LauncherNode(Node):
         self.last_ns = -1
         self.collected = 0
         self.run_pub = topics.publisher(self, t.run_until)
+        self.description_pub = publish_robot_description(self, cfg)  # latched
         self.subs = [topics.subscription(self, t.hydro_wrench, self._on_wrench)]
         specs = {s.name: s for s in t.specs()}
         for name in collect:

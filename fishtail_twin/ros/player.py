@@ -113,9 +113,17 @@ class Player(Node):
         remap = dict(remap or {})
         self.topics = sorted(wanted)
         self.publishers_by_topic: dict[str, Any] = {}
-        for name in self.topics:
+        self.skipped: dict[str, str] = {}  # topic -> type not installed (tf2_msgs)
+        for name in list(self.topics):
             info = recorded[name]
-            msg_type = import_message_type(info.type)
+            try:
+                msg_type = import_message_type(info.type)
+            except InputError:
+                if topics is not None:
+                    raise  # asked for by name: say so
+                self.skipped[name] = info.type
+                self.topics.remove(name)
+                continue
             self.publishers_by_topic[name] = self.create_publisher(
                 msg_type, remap.get(name, name), to_rclpy(info.qos, min_depth=REPLAY_DEPTH)
             )
@@ -282,6 +290,12 @@ def play(
         try:
             with stop_on_signals(stop) as event:
                 node = Player(path, topics=topics, remap=remap, clock=clock)
+                if node.skipped and echo is not None:
+                    echo(
+                        "not republished (their message packages are not installed here; "
+                        "a full ROS install plays them): "
+                        + ", ".join(f"{k} [{v}]" for k, v in sorted(node.skipped.items()))
+                    )
                 waiting = node.unmatched()
                 if waiting and echo is not None and wait_for_subscribers_s > 0:
                     echo(

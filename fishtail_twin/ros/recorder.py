@@ -13,7 +13,9 @@ Run it as ``fishtail-twin node recorder --ros-args -p output:=PATH [-p all:=true
   topic is added once a publisher is seen, with the publishers' offered QoS recorded in
   the channel metadata; the subscription is reliable / transient-local only if every
   offer is.
-- Output: see :mod:`fishtail_twin.ros.bag.writer`.
+- Output: see :mod:`fishtail_twin.ros.bag.writer`. Every bag also holds the tail's URDF
+  (``/robot_description``), and ``/tf`` / ``/tf_static`` derived from the joint states
+  (:mod:`fishtail_twin.ros.description.bag_frames`).
 
 **Which time is the log time.** With ``time_source: sim`` (the default) a message's
 ``log_time`` is its own stamp: the ``header.stamp`` of stamped types, or the ``clock``
@@ -57,9 +59,11 @@ from rclpy.signals import SignalHandlerOptions
 from fishtail_twin.config import RecorderConfig, TopicsConfig, TwinConfig, load_config
 from fishtail_twin.errors import ConfigError, FishtailError, InputError
 from fishtail_twin.ros.bag import msgdefs
+from fishtail_twin.ros.bag.errors import BagWriteError
 from fishtail_twin.ros.bag.qos import from_rclpy, to_rclpy
 from fishtail_twin.ros.bag.stop import stop_on_signals
 from fishtail_twin.ros.bag.writer import BagWriter
+from fishtail_twin.ros.description.bag_frames import BagFrames
 from fishtail_twin.ros.params import ConfigParameters
 from fishtail_twin.ros.spin import make_executor, rclpy_session
 
@@ -156,6 +160,8 @@ class Recorder(Node):
             max_bag_size=cfg.max_bag_size_bytes,
             max_bag_duration_s=cfg.max_bag_duration_s,
         )
+        # /robot_description (always), /tf and /tf_static (from the joint states)
+        self.frames = BagFrames(self.writer, twin, self.get_logger().warning)
         self.received = 0
         self._sim_now = 0
         self._subs: dict[str, Any] = {}
@@ -167,7 +173,9 @@ class Recorder(Node):
         self.get_logger().info(f"recording {what} to {output} (log time: {cfg.time_source})")
 
     def wanted(self, name: str) -> bool:
-        """Whether topic ``name`` is to be recorded."""
+        """Whether topic ``name`` is to be recorded (the URDF always is)."""
+        if name == self.frames.description_topic:
+            return True
         if self.all_topics:
             ns = self.topics_config.namespace.rstrip("/") + "/"
             return name.startswith(ns) or name == self.topics_config.clock.name
@@ -200,6 +208,7 @@ class Recorder(Node):
     def _callback(self, topic: str, stamped: bool):
         write = self.writer.write
         sim = self.config.time_source == "sim"
+        frames = self.frames if topic in self.frames.sources else None
 
         def on_message(data: bytes, info: dict) -> None:
             wall = time.time_ns()
@@ -211,19 +220,24 @@ class Recorder(Node):
                     log_time = self._sim_now
             else:
                 log_time = wall
-            write(
-                topic,
-                data,
-                log_time,
-                info.get("source_timestamp") or wall,
-                info.get("publication_sequence_number") or 0,
-            )
+            publish_time = info.get("source_timestamp") or wall
+            write(topic, data, log_time, publish_time, info.get("publication_sequence_number") or 0)
+            if frames is not None:
+                frames.on_message(topic, data, log_time, publish_time)
             self.received += 1
 
         return on_message
 
     def close(self) -> None:
         """Finish the bag (index, summary, metadata.yaml)."""
+        try:
+            wrote = self.frames.close()
+        except BagWriteError:  # the bag is broken already; writer.close() says how
+            wrote = False
+        if wrote:
+            self.get_logger().info(
+                f"no {self.frames.description_topic} on the graph: wrote the config's URDF"
+            )
         self.writer.close()
         self.get_logger().info(
             f"recorded {self.writer.message_count} messages on {len(self.writer.topics)} "

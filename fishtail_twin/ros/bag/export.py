@@ -1,5 +1,8 @@
 """Decode a recording with rclpy and write one CSV per topic: :func:`export_csv`.
 
+Topics whose message package is not installed (``/tf`` and ``/tf_static``:
+``tf2_msgs``, which the recorder derives from the joint states) are left out.
+
 Columns: ``log_time_ns``, then every numeric field of the message flattened to a dotted
 path (``header.stamp.sec``, ``wrench.force.x``), sequences element by element
 (``position[0]``). Strings are left out. A column that is missing from a message (a
@@ -25,13 +28,18 @@ def decoded_messages(
     """``(topic, log_time_ns, message)`` decoded with ``rclpy.serialization``."""
     from rclpy.serialization import deserialize_message
 
+    from fishtail_twin.errors import InputError
     from fishtail_twin.ros.recorder import import_message_type
 
     types: dict[str, Any] = {}
     for m in reader.messages(topics):
         if m.type not in types:
-            types[m.type] = import_message_type(m.type)
-        yield m.topic, m.log_time_ns, deserialize_message(m.data, types[m.type])
+            try:
+                types[m.type] = import_message_type(m.type)
+            except InputError:  # no rclpy class (tf2_msgs: derived from the joint states)
+                types[m.type] = None
+        if types[m.type] is not None:
+            yield m.topic, m.log_time_ns, deserialize_message(m.data, types[m.type])
 
 
 def flatten(msg: Any, prefix: str = "") -> dict[str, float | int]:
