@@ -6,7 +6,7 @@ STAMP   := $(VENV)/.installed
 export ROS_LOG_DIR ?= $(CURDIR)/.ros_log
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
-.PHONY: demo test test-fast test-reliability bench lint format clean
+.PHONY: demo test test-fast test-reliability bench lint format clean viewer-check
 
 $(BIN)/python:
 	@command -v $(PY) >/dev/null 2>&1 || { echo "error: $(PY) not found; install Python 3.11 or run 'make PY=/path/to/python3.11'"; exit 2; }
@@ -35,6 +35,15 @@ test-reliability: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python -m pip install -q -r benchmarks/requirements.txt
 	$(BIN)/fishtail-twin bench all -o BENCHMARKS.md
+
+# The live twin in Lichtblick's web app (tools/viewer_check.py): LICHTBLICK_WEB=DIR/web;
+# skipped with a note when unset. Needs Chromium (Debian's) and Playwright (installed here).
+viewer-check: $(STAMP)
+	@if [ -n "$$LICHTBLICK_WEB" ]; then \
+	  $(BIN)/python -c "import playwright" 2>/dev/null || $(BIN)/python -m pip install -q -e ".[viewer]"; \
+	  command -v chromium >/dev/null 2>&1 || { [ "$$(id -u)" = 0 ] && apt-get install -y -q chromium >/dev/null; } || true; \
+	fi
+	$(BIN)/python tools/viewer_check.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -7,7 +7,10 @@ import argparse
 from fishtail_twin.cli._common import add_config_argument
 
 COMMAND = "layout"
-HELP = "write the Foxglove layout (3D fish and wake, force/pressure/angle plots) as JSON"
+HELP = (
+    "write the layout (3D fish, wake and URDF; force, pressure and angle plots) as JSON, "
+    "in the form Lichtblick and Foxglove import"
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,5 +34,5 @@ def run(args: argparse.Namespace) -> int:
     cfg = load_config(args.config)
     Path(args.output).parent.mkdir(parents=True, exist_ok=True)
     path = write_layout(build_layout(cfg.topics, cfg.robot.n_links), args.output)
-    print(f"wrote {path} (Foxglove: Layouts -> Import from file)")
+    print(f"wrote {path} (Lichtblick or Foxglove: Layouts -> Import from file)")
     return 0

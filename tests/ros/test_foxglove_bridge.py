@@ -84,7 +84,7 @@ def test_client_sees_the_twin_as_recorded(tmp_path):
             assert f"{T.hydro_link_wrench.name}/link_1" in client.got.channels
             client.subscribe([WRENCH, SCENE_TOPIC, TRANSFORMS_TOPIC])
             twin.wait_for(
-                bridge_subscribed(twin, [WRENCH, T.hydro_markers.name, T.link_poses.name]),
+                bridge_subscribed(twin, [WRENCH, T.hydro_markers.name, T.joint_states.name]),
                 20.0,
                 "the bridge's subscriptions",
             )
@@ -143,7 +143,7 @@ def test_client_sees_the_twin_as_recorded(tmp_path):
     tf = decode_tf(client.got.messages[TRANSFORMS_TOPIC][-1][1])
     assert [t.child_frame_id for t in tf.transforms] == [
         f"link_{i + 1}" for i in range(CFG.robot.n_links)
-    ]
+    ] + ["fin"]  # the URDF's tree, from the joint states
     assert client.got.times and max(client.got.times) <= last  # the server's sim clock
 
 
@@ -181,17 +181,19 @@ def test_bad_clients_never_crash_the_twin(standin):
         good = FoxgloveClient(url)
         try:
             good.subscribe([WRENCH])
-            result = twin.run_until(1.4)
-            assert result.ok, result.message
-            good.wait_for(
-                lambda g: any(t == int(1.4e9) for t, _ in g.messages.get(WRENCH, [])),
-                20.0,
-                "the wrench of t = 1.4 s",
-            )
+            # The bridge's streams are volatile (a client sees the twin from its
+            # subscription on, FoxgloveNode): the twin runs on until the good client has
+            # its first wrench.
+            t = 1.0
+            while not good.got.messages.get(WRENCH) and t < 6.0:
+                t = round(t + 0.2, 6)
+                result = twin.run_until(t)
+                assert result.ok, result.message
+            good.wait_for(lambda g: bool(g.messages.get(WRENCH)), 20.0, "a wrench")
         finally:
             good.close()
         result = twin.stop()
-    assert result.sim_time_s == pytest.approx(1.4)
+    assert result.sim_time_s == pytest.approx(t) and t < 6.0
     assert result.nodes["foxglove"].status == "stopped"
     assert result.nodes["foxglove"].exit_code == 0
     with open(result.nodes["foxglove"].log) as f:

@@ -1,4 +1,5 @@
-"""The committed Foxglove layout: valid JSON, built by foxglove.layouts, real topics."""
+"""The committed layout: Foxglove Studio's LayoutData form (what Lichtblick imports), real
+topics, the viewer fixes in place."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from fishtail_twin.ros.foxglove.layout import (
     build_layout,
     layout_json,
     layout_topics,
+    panel_ids,
 )
 from fishtail_twin.ros.foxglove.node import twin_topics
 
@@ -34,26 +36,36 @@ def test_layout_names_only_topics_the_twin_or_the_bridge_publish():
     # what the issue asks for: thrust, side force, pressure, joint angles, the 3D scene,
     # raw messages of the wrench
     values = set()
-
-    def walk(node):
-        if isinstance(node, dict):
-            if node.get("panelType") == "Plot":
-                for s in node["config"]["paths"]:
-                    assert s["timestampMethod"] == "headerStamp"  # against sim time
-                    values.add(s["value"])
-            if node.get("panelType") == "RawMessages":
-                values.add("raw:" + node["config"]["topicPath"])
-            if node.get("panelType") == "ThreeDee":
-                values.update("3d:" + k for k in node["config"]["topics"])
-            for v in node.values():
-                walk(v)
-        elif isinstance(node, list):
-            for v in node:
-                walk(v)
-
-    walk(doc)
+    configs = doc["configById"]
+    for panel_id, config in configs.items():
+        if panel_id.startswith("Plot!"):
+            assert config["legendDisplay"] != "floating"  # a floating legend hides curves
+            for s in config["paths"]:
+                assert s["timestampMethod"] == "headerStamp"  # against sim time
+                assert s["enabled"] is True  # Lichtblick draws enabled series only
+                values.add(s["value"])
+        if panel_id.startswith("RawMessages!"):
+            values.add("raw:" + config["topicPath"])
+        if panel_id.startswith("3D!"):
+            values.update("3d:" + k for k in config["topics"])
+            assert config["scene"]["transforms"]["showLabel"] is False  # labels hid the scene
+            assert "axisScale" in config["scene"]["transforms"]
     w = t.hydro_wrench.name
     assert {f"{w}.wrench.force.x", f"{w}.wrench.force.y"} <= values
     assert f"{t.pressure.name}.fluid_pressure" in values
     assert {f"{t.joint_states.name}.position[{i}]" for i in range(CFG.robot.n_links)} <= values
     assert f"raw:{w}" in values and "3d:/fishtail/foxglove/scene" in values
+    assert f"3d:{t.robot_description.name}" in values
+
+
+def test_layout_is_layout_data_as_lichtblick_validates_it():
+    """Lichtblick's validateLayoutData: configById and globalVariables objects,
+    playbackConfig.speed a number, userNodes an object, layout a mosaic tree; every panel
+    of the tree has a config."""
+    doc = json.loads(DEFAULT_PATH.read_text())
+    assert isinstance(doc["configById"], dict) and isinstance(doc["globalVariables"], dict)
+    assert isinstance(doc["playbackConfig"]["speed"], float)
+    assert isinstance(doc["userNodes"], dict)
+    ids = panel_ids(doc)
+    assert sorted(ids) == sorted(doc["configById"]) and len(ids) == 5
+    assert all("!" in i for i in ids)

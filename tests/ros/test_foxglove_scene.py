@@ -75,21 +75,28 @@ def test_deletions_and_unsupported_markers():
     assert [(d.type, d.id) for d in out.deletions] == [(0, "wakes:2"), (1, "")]
 
 
-def test_link_poses_become_link_frames():
+def test_joint_states_become_the_urdf_frames():
+    """fish_body -> link_1 -> ... -> link_N -> fin; composed, they are the link poses."""
+    from fishtail_twin.ros.description import frames
+
     cfg = load_config()
     chain = Chain(cfg.robot, cfg.chain)
     n = cfg.robot.n_links
     q = np.array([0.1, -0.2, 0.3, 0.05])[:n]
     kin = chain.kinematics(ChainState(0.5, q, np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)))
+    js = convert.joint_state_msg(500_000_000, q, np.zeros(n), np.zeros(n))
+    tree = frames.joint_state_transforms(cfg.robot, js) + frames.static_transforms(cfg.robot)
+    out = decode(scene.frame_transforms(tree), FrameTransforms)
+    links = [f"link_{i + 1}" for i in range(n)]
+    assert [t.child_frame_id for t in out.transforms] == [*links, "fin"]
+    assert [t.parent_frame_id for t in out.transforms] == ["fish_body", *links]
     poses: PoseArray = convert.link_poses_msg(500_000_000, kin)
-    out = decode(scene.frame_transforms(poses), FrameTransforms)
-    assert [t.child_frame_id for t in out.transforms] == [f"link_{i + 1}" for i in range(n)]
-    assert {t.parent_frame_id for t in out.transforms} == {"fish_body"}
-    xy = np.array([[t.translation.x, t.translation.y] for t in out.transforms])
-    np.testing.assert_allclose(xy, kin.joint_xy, rtol=0, atol=1e-15)
-    # rotation about +z by the link's absolute angle (the sum of the joint angles)
-    ang = np.array([2 * np.arctan2(t.rotation.z, t.rotation.w) for t in out.transforms])
-    np.testing.assert_allclose(ang, np.cumsum(q), rtol=1e-12)
+    x, y, a = 0.0, 0.0, 0.0
+    for t, pose in zip(out.transforms, poses.poses, strict=False):
+        x, y = x + np.cos(a) * t.translation.x, y + np.sin(a) * t.translation.x
+        a += 2 * np.arctan2(t.rotation.z, t.rotation.w)
+        assert (x, y) == pytest.approx((pose.position.x, pose.position.y), abs=1e-15)
+        assert 2 * np.arctan2(pose.orientation.z, pose.orientation.w) == pytest.approx(a)
 
 
 def test_odometry_becomes_the_world_to_fish_body_transform():

@@ -31,8 +31,9 @@ def standin(tmp_path_factory):
 def test_repeated_lockstep_recordings_have_identical_counts(standin, tmp_path):
     cfg = load_config(standin)
     expected = expected_counts(cfg, round(DURATION_S / cfg.chain.dt_s))
-    # 101 states x 10 topics + 100 clocks + 100 pressures + 5 markers + 1 run_until
-    assert sum(expected.values()) == 1216
+    # 101 states x 10 topics + 100 clocks + 100 pressures + 5 markers + 1 run_until, and
+    # the recorder's 101 /tf (one per joint state), 1 /tf_static and 1 /robot_description
+    assert sum(expected.values()) == 1216 + 101 + 1 + 1
     runs = []
     for i in range(RUNS):
         bag = tmp_path / f"run{i}"

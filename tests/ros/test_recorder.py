@@ -77,8 +77,11 @@ def test_clean_stop_keeps_every_message_and_three_readers_agree(tmp_path, sig, s
     with open(bag / "run_0.mcap", "rb") as fh:
         reader = make_reader(fh, decoder_factories=[DecoderFactory()])
         for _, channel, msg, dec in reader.iter_decoded_messages(log_time_order=True):
-            by_topic[channel.topic].append((msg.log_time, dec))
-    assert {t: len(v) for t, v in by_topic.items()} == dict.fromkeys(TOPICS, n)
+            by_topic.setdefault(channel.topic, []).append((msg.log_time, dec))
+    # and what every bag gets: the URDF (the config's: no launcher here) and the frames of
+    # each joint state
+    derived = {"/robot_description": 1, "/tf": n, "/tf_static": 1}
+    assert {t: len(v) for t, v in by_topic.items()} == {**dict.fromkeys(TOPICS, n), **derived}
     for i in (0, 1, n // 2, n - 1):
         stamp = round(i * 1e9 / rate)  # the publisher stamps step i at i / rate s
         t, p = by_topic["/fishtail/pump/pressure"][i]
@@ -97,7 +100,7 @@ def test_clean_stop_keeps_every_message_and_three_readers_agree(tmp_path, sig, s
             for c, _, raw in ar.messages()
             if c.topic == "/fishtail/joint_states"
         ]
-    assert counts == dict.fromkeys(TOPICS, n)
+    assert counts == {**dict.fromkeys(TOPICS, n), **derived}
     for i in (0, n // 2, n - 1):
         assert list(js[i].position) == list(by_topic["/fishtail/joint_states"][i][1].position)
 

@@ -76,7 +76,8 @@ def test_record_stops_promptly_while_messages_arrive(tmp_path, how):
     reader = BagReader(bag)
     counts = {name: t.count for name, t in reader.topics().items()}
     assert not reader.damage and all(reader.is_indexed(f) for f in reader.files)
-    assert set(counts) == set(TOPICS) and min(counts.values()) > 0
+    derived = {"/robot_description", "/tf", "/tf_static"}  # in every bag (bag_frames.py)
+    assert set(counts) == set(TOPICS) | derived and min(counts.values()) > 0
     ts = get_typestore(Stores.ROS2_JAZZY)
     with AnyReader([bag], default_typestore=ts) as ar:
         pressures = [

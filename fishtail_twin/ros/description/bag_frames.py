@@ -24,7 +24,7 @@ from typing import Any
 from fishtail_twin.config import TwinConfig
 from fishtail_twin.ros.bag.qos import qos_dict
 from fishtail_twin.ros.description import frames, tfmsg
-from fishtail_twin.ros.description.urdf import BODY_LINK, joint_name, tail_urdf
+from fishtail_twin.ros.description.urdf import BODY_LINK, tail_urdf
 
 __all__ = ["TF_TOPIC", "TF_STATIC_TOPIC", "BagFrames"]
 
@@ -52,7 +52,6 @@ class BagFrames:
         self.description_topic = t.robot_description.name
         self.sources = {t.joint_states.name, t.odom.name, self.description_topic}
         self._joints = t.joint_states.name
-        self._names = [joint_name(i) for i in range(cfg.robot.n_links)]
         self._added: set[str] = set()
         self._first_log_ns: int | None = None
         self._description_seen = False
@@ -90,13 +89,9 @@ class BagFrames:
         if topic == self._joints:
             from sensor_msgs.msg import JointState
 
-            js = deserialize_message(data, JointState)
-            by_name = dict(zip(js.name, js.position, strict=False))
-            missing = [n for n in self._names if n not in by_name]
-            if missing:
-                raise KeyError(f"the joint state lacks {missing}")
-            stamp = js.header.stamp.sec * 1_000_000_000 + js.header.stamp.nanosec
-            return frames.joint_transforms(self.cfg.robot, [by_name[n] for n in self._names], stamp)
+            return frames.joint_state_transforms(
+                self.cfg.robot, deserialize_message(data, JointState)
+            )
         from nav_msgs.msg import Odometry
 
         odom = deserialize_message(data, Odometry)

@@ -14,12 +14,18 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 from fishtail_twin.config import RobotConfig
 from fishtail_twin.ros.description.tfmsg import Transform
-from fishtail_twin.ros.description.urdf import BODY_LINK, FIN_LINK, link_name
+from fishtail_twin.ros.description.urdf import BODY_LINK, FIN_LINK, joint_name, link_name
 
-__all__ = ["joint_transforms", "static_transforms", "odometry_transform"]
+__all__ = [
+    "joint_transforms",
+    "joint_state_transforms",
+    "static_transforms",
+    "odometry_transform",
+]
 
 
 def _yaw(angle: float) -> tuple[float, float, float, float]:
@@ -44,6 +50,22 @@ def joint_transforms(
         x = 0.0 if i == 0 else -float(robot.link_length_m[i - 1])
         out.append(Transform(stamp_ns, parent, link_name(i), (x, 0.0, 0.0), _yaw(float(q))))
     return out
+
+
+def joint_state_transforms(robot: RobotConfig, msg: Any) -> list[Transform]:
+    """:func:`joint_transforms` of a ``sensor_msgs/JointState`` (positions by name, at
+    its stamp).
+
+    Raises:
+        KeyError: a joint of the URDF is not in the message.
+    """
+    by_name = dict(zip(msg.name, msg.position, strict=False))
+    names = [joint_name(i) for i in range(robot.n_links)]
+    missing = [n for n in names if n not in by_name]
+    if missing:
+        raise KeyError(f"the joint state lacks {missing}")
+    stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+    return joint_transforms(robot, [by_name[n] for n in names], stamp)
 
 
 def static_transforms(robot: RobotConfig, stamp_ns: int = 0) -> list[Transform]:

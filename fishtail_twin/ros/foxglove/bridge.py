@@ -9,12 +9,16 @@ by the replayer (``replay --foxglove``), and serves, on one ``foxglove.Context``
   the CDR bytes unchanged as ``cdr`` messages: Foxglove decodes them as it decodes
   ``foxglove_bridge`` or a rosbag2 MCAP;
 * :data:`SCENE_TOPIC` (``foxglove.SceneUpdate``) and :data:`TRANSFORMS_TOPIC`
-  (``foxglove.FrameTransforms``), built from the markers and link poses
-  (:mod:`fishtail_twin.ros.foxglove.scene`). They exist only in this live stream; a
+  (``foxglove.FrameTransforms``, the URDF's frames), built from the markers and the joint
+  states (:mod:`fishtail_twin.ros.foxglove.scene`). They exist only in this live stream; a
   recording stays pure ``cdr``/``ros2msg``.
 
 Log times are sim time, as in the recorder: a stamped message's own stamp, else the
-latest stamp seen; the server's clock (``Time`` capability) follows it.
+latest stamp seen; the server's clock (``Time`` capability) follows it, broadcast each
+time sim time advances (at most every ``time_period_s`` of wall time). A viewer that
+computes topic rates against that clock (Lichtblick's "topics above 60 Hz" check counts
+messages since it connected over the clock's span since its first time message) needs
+the clock ahead of the data: the live node feeds :meth:`FoxgloveBridge.clock` first.
 
 **Never slow the twin.** Nothing here blocks: ``Channel.log`` only queues for each
 client, and the SDK drops the oldest queued messages of a client that reads too slowly
@@ -118,8 +122,10 @@ class FoxgloveBridge:
 
     Args:
         topics: ROS topic name -> ``pkg/msg/Type`` of every channel to offer.
-        markers_topic, poses_topic: the topics the scene and the transforms come from
-            (None: no such channel).
+        markers_topic: the topic the scene comes from (None: no scene channel).
+        joints_topic, robot: the joint states and the robot (link lengths) the transforms
+            come from (None: no transforms from joints).
+        odom_topic: the free fish's odometry (``world -> fish_body``).
         host, port: where to listen (port 0: any free port, see :attr:`port`).
         message_backlog_size: per-client queue of the server, messages.
         time_period_s: minimum wall time between two sim-time broadcasts.
@@ -136,7 +142,8 @@ class FoxgloveBridge:
         topics: Mapping[str, str],
         *,
         markers_topic: str | None = None,
-        poses_topic: str | None = None,
+        joints_topic: str | None = None,
+        robot: Any = None,
         odom_topic: str | None = None,
         host: str = "127.0.0.1",
         port: int = 8765,
@@ -148,12 +155,14 @@ class FoxgloveBridge:
         self.stats = BridgeStats()
         self.types = dict(topics)
         self.markers_topic = markers_topic if markers_topic in self.types else None
-        self.poses_topic = poses_topic if poses_topic in self.types else None
+        self.joints_topic = joints_topic if joints_topic in self.types and robot else None
+        self.robot = robot
         self.odom_topic = odom_topic if odom_topic in self.types else None
         self.on_demand = on_demand
         self.time_period_s = time_period_s
         self._stamped = {t: msgdefs.has_leading_stamp(ty) for t, ty in self.types.items()}
         self._sim_ns = 0
+        self._time_sent_ns = -1
         self._last_time_sent = 0.0
         self._lock = threading.Lock()
         self._subscribers: dict[str, set[int]] = {}
@@ -175,7 +184,7 @@ class FoxgloveBridge:
         )
         self.transforms_channel = (
             FrameTransformsChannel(TRANSFORMS_TOPIC, context=self.context)
-            if self.poses_topic or self.odom_topic
+            if self.joints_topic or self.odom_topic
             else None
         )
         self._scene = _SceneWorker(self)
@@ -227,8 +236,8 @@ class FoxgloveBridge:
         out = {t for t in wanted if t in self.types}
         if SCENE_TOPIC in wanted and self.markers_topic:
             out.add(self.markers_topic)
-        if TRANSFORMS_TOPIC in wanted and self.poses_topic:
-            out.add(self.poses_topic)
+        if TRANSFORMS_TOPIC in wanted and self.joints_topic:
+            out.add(self.joints_topic)
         return out
 
     # ------------------------------------------------------------------ listener
@@ -265,18 +274,32 @@ class FoxgloveBridge:
         scene_ch, tf_ch = self.scene_channel, self.transforms_channel  # None: no such topic
         if topic == self.markers_topic and scene_ch is not None and scene_ch.has_sinks():
             self._scene.put("scene", data, log_time)
-        elif topic == self.poses_topic and tf_ch is not None and tf_ch.has_sinks():
+        elif topic == self.joints_topic and tf_ch is not None and tf_ch.has_sinks():
             self._scene.put("transforms", data, log_time)
         elif topic == self.odom_topic and tf_ch is not None and tf_ch.has_sinks():
             self._scene.put("odom", data, log_time)  # world -> fish_body (free swimming)
+        self._broadcast_time()
+
+    def clock(self, sim_ns: int) -> None:
+        """Sim time from the twin's clock: broadcast it (when it advanced) before any data
+        of that time is forwarded."""
+        if "server" in self.__dict__ and sim_ns > self._sim_ns:
+            self._sim_ns = sim_ns
+            self._broadcast_time()
+
+    def _broadcast_time(self) -> None:
+        if self._sim_ns <= self._time_sent_ns:
+            return
         now = time.monotonic()
         if now - self._last_time_sent >= self.time_period_s:
             self._last_time_sent = now
+            self._time_sent_ns = self._sim_ns
             self.server.broadcast_time(self._sim_ns)
 
     def restart(self) -> None:
         """Tell the clients to reset (sim time went back: a new run, a replay loop)."""
         self._sim_ns = 0
+        self._time_sent_ns = -1
         self.server.clear_session()
 
     def close(self) -> None:
@@ -364,9 +387,14 @@ class _SceneWorker:
             from nav_msgs.msg import Odometry
 
             return scene.odometry_transforms(deserialize_message(data, Odometry))
-        from geometry_msgs.msg import PoseArray
+        from sensor_msgs.msg import JointState
 
-        return scene.frame_transforms(deserialize_message(data, PoseArray))
+        from fishtail_twin.ros.description import frames
+
+        robot = self.bridge.robot
+        tree = frames.joint_state_transforms(robot, deserialize_message(data, JointState))
+        stamp = tree[0].stamp_ns if tree else 0
+        return scene.frame_transforms(tree + frames.static_transforms(robot, stamp))
 
     def _send(self, kind: str) -> None:
         msg, log_time = self._last[kind]
@@ -378,6 +406,6 @@ class _SceneWorker:
             st.scene_frames += 1
         else:
             tf_ch = self.bridge.transforms_channel
-            assert tf_ch is not None  # only poses and odometry (which make one) are put
+            assert tf_ch is not None  # only joint states and odometry (which make one) are put
             tf_ch.log(msg, log_time=log_time)
             st.transforms += 1

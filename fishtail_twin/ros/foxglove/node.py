@@ -5,14 +5,23 @@ It offers every topic of ``topics.yaml`` (the per-link wrenches as ``.../link_i`
 FoxgloveBridge`, and subscribes to a ROS topic only while a Foxglove client wants it
 (its channel, or the scene built from it): with no client connected the bridge adds no
 reader to the twin's graph. Subscriptions are raw (the CDR bytes go out unchanged) with
-the topic's reliability and durability from ``topics.yaml`` (reliable, transient-local: a
-client that subscribes late gets the last ``depth`` messages, as from
-``foxglove_bridge``) and a deeper reader queue (:data:`READER_DEPTH`), so that a bridge
-process starved of CPU for a moment catches up instead of losing messages. A slow bridge
+the topic's reliability from ``topics.yaml`` and a deeper reader queue
+(:data:`READER_DEPTH`), so that a bridge process starved of CPU for a moment catches up
+instead of losing messages. They are volatile (a client sees the twin from the moment it
+subscribes) except for the topics that hold a state rather than a stream: the URDF, the
+last markers and ``run_until`` come at once, transient-local. A late subscriber to a
+stream would otherwise get the last ``depth`` messages (one second of sim time) in one
+burst, which a viewer that rates topics against the server's clock (Lichtblick's "topics
+above 60 Hz" alert) takes for a thousand-hertz topic. A slow bridge
 never blocks a publisher: the twin's writers keep the last ``depth`` samples and overwrite
 the oldest rather than wait for a reader. Messages the bridge missed all the same are
 counted from the gaps in each topic's publication sequence numbers (one publisher per
 twin topic) and from Fast DDS's lost-sample events.
+
+While a client wants anything, the node also follows ``/clock`` and starts the data
+subscriptions only once that clock has run :data:`CLOCK_LEAD_S` (:meth:`FoxgloveNode.
+_sync_clock`): the clients' clock then leads the data, and a viewer's rate check against
+it sees 50 Hz, not a burst.
 
 The client's wishes arrive on server threads; they only record the wanted set and
 trigger a guard condition, whose callback (the executor thread) makes and destroys the
@@ -29,6 +38,7 @@ from typing import Any
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy
 
 from fishtail_twin.config import (
     FoxgloveConfig,
@@ -43,12 +53,16 @@ from fishtail_twin.errors import InputError
 from fishtail_twin.ros import topics as ros_topics
 from fishtail_twin.ros.foxglove.bridge import FoxgloveBridge
 from fishtail_twin.ros.params import ConfigParameters
+from fishtail_twin.ros.recorder import stamp_ns
 from fishtail_twin.ros.spin import run_node
 
-__all__ = ["FoxgloveNode", "READER_DEPTH", "twin_topics", "main"]
+__all__ = ["FoxgloveNode", "READER_DEPTH", "CLOCK_LEAD_S", "twin_topics", "main"]
 
 #: Queue depth of the bridge's subscriptions (at least the topic's own depth).
 READER_DEPTH = 1000
+#: Sim time the clients' clock runs before the data start (see ``FoxgloveNode._sync_clock``):
+#: at 50 Hz, a viewer whose clock span lags by up to ~2 s still rates the topics below 60 Hz.
+CLOCK_LEAD_S = 2.0
 
 
 def twin_topics(t: TopicsConfig, n_links: int) -> dict[str, TopicSpec]:
@@ -100,6 +114,12 @@ class FoxgloveNode(Node):
         self.gaps: dict[str, int] = {}
         self._last_seq: dict[str, int] = {}
         self._subs: dict[str, Any] = {}
+        self._clock_spec = t.clock
+        # state, not a stream: a client gets the last one at once
+        self._latched = {t.robot_description.name, t.hydro_markers.name, t.run_until.name}
+        self._clock_sub: Any = None
+        self._lead_timer: Any = None
+        self._clock_seen = False
         self._wanted: set[str] = set()
         self._lock = threading.Lock()
         self._guard = self.create_guard_condition(self._sync)
@@ -107,7 +127,8 @@ class FoxgloveNode(Node):
         self.bridge = FoxgloveBridge(
             {name: spec.type for name, spec in self.specs.items()},
             markers_topic=t.hydro_markers.name,
-            poses_topic=t.link_poses.name,
+            joints_topic=t.joint_states.name,
+            robot=robot,
             odom_topic=t.odom.name,
             host=c.host,
             port=c.port,
@@ -131,12 +152,17 @@ class FoxgloveNode(Node):
     def _sync(self) -> None:  # the executor thread
         with self._lock:
             wanted = set(self._wanted)
+        self._sync_clock(bool(wanted))
+        if not self._clock_seen:
+            wanted = set()  # the data follow the clock (see _sync_clock)
         for name in sorted(set(self._subs) - wanted):
             self.destroy_subscription(self._subs.pop(name))
         for name in sorted(wanted - set(self._subs)):
             spec = self.specs[name]
             qos = ros_topics.qos_profile(spec)
             qos.depth = max(qos.depth, READER_DEPTH)
+            if name not in self._latched:
+                qos.durability = DurabilityPolicy.VOLATILE  # from now on (see the docstring)
             self._last_seq.pop(name, None)
             self._subs[name] = self.create_subscription(
                 ros_topics.message_class(spec),
@@ -146,6 +172,48 @@ class FoxgloveNode(Node):
                 raw=True,
                 event_callbacks=SubscriptionEventCallbacks(message_lost=self._loss_counter(name)),
             )
+
+    def _sync_clock(self, on: bool) -> None:
+        """While a client wants anything, follow the twin's clock (transient-local: its
+        last ``depth`` ticks at once); the data subscriptions start once that clock has
+        advanced :data:`CLOCK_LEAD_S` of sim time (or that much wall time has passed, for
+        a paused twin): the clients' clock then runs that far ahead of the first data.
+        A viewer that rates topics by the messages it counted over the span of the clock
+        it has seen (Lichtblick, whose span lags while it renders) then sees 50 Hz."""
+        if on and self._clock_sub is None:
+            spec = self._clock_spec
+            bridge, first = self.bridge, [-1]
+
+            def on_clock(data: bytes) -> None:
+                ns = stamp_ns(data)
+                bridge.clock(ns)
+                first[0] = ns if first[0] < 0 else first[0]
+                if not self._clock_seen and ns - first[0] >= CLOCK_LEAD_S * 1e9:
+                    self._lead_done()
+
+            self._clock_sub = self.create_subscription(
+                ros_topics.message_class(spec),
+                spec.name,
+                on_clock,
+                ros_topics.qos_profile(spec),
+                raw=True,
+            )
+            self._lead_timer = self.create_timer(CLOCK_LEAD_S, self._lead_done)
+        elif not on and self._clock_sub is not None:
+            self.destroy_subscription(self._clock_sub)
+            self._clock_sub, self._clock_seen = None, False
+            self._cancel_lead_timer()
+
+    def _lead_done(self) -> None:
+        self._cancel_lead_timer()
+        if not self._clock_seen and self._clock_sub is not None:
+            self._clock_seen = True
+            self._guard.trigger()
+
+    def _cancel_lead_timer(self) -> None:
+        if self._lead_timer is not None:
+            self.destroy_timer(self._lead_timer)
+            self._lead_timer = None
 
     def _forwarder(self, name: str):
         forward = self.bridge.forward

@@ -38,7 +38,8 @@ def bag_bridge(
     return FoxgloveBridge(
         topics,
         markers_topic=cfg.topics.hydro_markers.name,
-        poses_topic=cfg.topics.link_poses.name,
+        joints_topic=cfg.topics.joint_states.name,
+        robot=cfg.robot,
         odom_topic=cfg.topics.odom.name,
         host=host or fox.host,
         port=fox.port if port is None else port,

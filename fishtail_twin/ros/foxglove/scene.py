@@ -10,9 +10,11 @@ water model, so a replayed bag shows the same scene as the live twin:
   doublet strength; the hydro node chooses the colours, see
   :mod:`fishtail_twin.ros.hydro_node`); DELETE and DELETEALL become deletions. Other
   marker types are skipped (the twin publishes none) and reported.
-* ``link_poses`` (``geometry_msgs/PoseArray``, frame ``fish_body``) ->
-  ``foxglove.FrameTransforms`` ``fish_body`` -> ``link_1`` .. ``link_N``: each link frame
-  sits at its joint, rotated about +z by the link's absolute angle.
+* ``joint_states`` (``sensor_msgs/JointState``) -> ``foxglove.FrameTransforms`` along the
+  URDF's tree (:mod:`fishtail_twin.ros.description.frames`): ``fish_body -> link_1 -> ...
+  -> link_N`` by the joint angles, and the fixed ``link_N -> fin``, as
+  ``robot_state_publisher`` would put them on ``/tf``; with the URDF on
+  ``/robot_description`` a viewer poses the tail's links.
 * ``odom`` (``nav_msgs/Odometry``, free swimming) -> ``foxglove.FrameTransforms``
   ``world`` -> ``fish_body``: the fish's pose, so that a 3D panel whose display frame is
   ``world`` follows the swimming fish (everything else is drawn in ``fish_body``).
@@ -141,20 +143,21 @@ def scene_update(markers: Any) -> tuple[SceneUpdate, list[int]]:
     return SceneUpdate(deletions=deletions, entities=entities), skipped
 
 
-def frame_transforms(poses: Any) -> FrameTransforms:
-    """``foxglove.FrameTransforms`` parent frame -> ``link_i`` from a ``PoseArray``."""
-    ts = _stamp(poses.header.stamp)
-    parent = poses.header.frame_id
+def frame_transforms(transforms: list[Any]) -> FrameTransforms:
+    """``foxglove.FrameTransforms`` from the URDF tree's transforms
+    (:class:`fishtail_twin.ros.description.tfmsg.Transform`, e.g. of a joint state)."""
     out = []
-    for i, pose in enumerate(poses.poses):
-        p, q = pose.position, pose.orientation
+    for t in transforms:
+        sec, nsec = divmod(int(t.stamp_ns), 1_000_000_000)
+        x, y, z = t.translation
+        qx, qy, qz, qw = t.rotation
         out.append(
             FrameTransform(
-                timestamp=ts,
-                parent_frame_id=parent,
-                child_frame_id=link_frame(i),
-                translation=Vector3(x=p.x, y=p.y, z=p.z),
-                rotation=Quaternion(x=q.x, y=q.y, z=q.z, w=q.w),
+                timestamp=Timestamp(sec=sec, nsec=nsec),
+                parent_frame_id=t.parent,
+                child_frame_id=t.child,
+                translation=Vector3(x=x, y=y, z=z),
+                rotation=Quaternion(x=qx, y=qy, z=qz, w=qw),
             )
         )
     return FrameTransforms(transforms=out)
