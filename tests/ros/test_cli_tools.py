@@ -86,6 +86,22 @@ def test_topic_list_names_every_topic(twin):
     assert set(expected) - free_only <= set(cli("topic", "list").stdout.split())
 
 
+def test_topic_list_names_every_topic_of_the_docs_table(twin):
+    """docs/ros.md's table: each topic a tethered launched twin has, with its type."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[2] / "docs" / "ros.md").read_text()
+    rows = re.findall(r"^\| `(/[^`]+)` \| `([^`]+)` \| ([^|]+)\|", text, re.M)
+    assert len(rows) >= 17, rows
+    r = cli("topic", "list", "-t")
+    listed = dict(re.fullmatch(r"(\S+) \[(\S+)\]", line).groups() for line in r.stdout.splitlines())
+    for name, type_name, rate in rows:
+        if "free swimming" in rate or "in bags only" in rate:
+            continue
+        for n in [name.replace("link_1..4", f"link_{i}") for i in range(1, 5)]:
+            assert listed.get(n) == type_name, n
+
+
 def _documents(text: str) -> list:
     docs = list(yaml.safe_load_all(text))
     assert docs[-1] is None  # the output ends with ---
