@@ -45,7 +45,8 @@ def test_type_hash_matches_rosbags(type_name):
 
 def test_message_definition_has_every_dependency_once_in_rosbag2_order():
     text = msgdefs.message_definition(WR)
-    root = (Path(msgdefs.share_dirs()[-1]) / "geometry_msgs/msg/WrenchStamped.msg").read_text()
+    share = next(d for d in msgdefs.share_dirs() if (d / "geometry_msgs").is_dir())
+    root = (Path(share) / "geometry_msgs/msg/WrenchStamped.msg").read_text()
     assert text.startswith(root)
     sep = "=" * 80 + "\nMSG: "
     deps = [block.split("\n", 1)[0] for block in text.split(sep)[1:]]
