@@ -12,6 +12,9 @@ run of N steps, t_k = k dt for k = 0..N, with t_N the run limit:
 * ``run_until``: the launcher's one command.
 * free swimming (the dynamics node's ``mode: free``): per state also ``dynamics/body_state``
   and ``odom``.
+* ``robot_description``: the launcher's one URDF; and what the recorder derives
+  (:mod:`fishtail_twin.ros.description.bag_frames`): ``/tf`` per joint state (and per
+  odometry message), ``/tf_static`` once.
 * the sensors stage (``launch --sensors``): per step the pressure and the pump command,
   per state the joint sensor and the load cell (clamped) or the IMU (free).
 
@@ -27,6 +30,7 @@ from __future__ import annotations
 import os
 
 from fishtail_twin.config import SensorsConfig, TwinConfig
+from fishtail_twin.ros.description.bag_frames import TF_STATIC_TOPIC, TF_TOPIC
 from fishtail_twin.ros.launch_result import RecordingSummary
 
 __all__ = ["expected_counts", "marker_count", "recording_summary"]
@@ -68,6 +72,9 @@ def expected_counts(
         counts[f"{t.hydro_link_wrench.name}/link_{i + 1}"] = states
     if free:
         counts[t.body_state.name] = counts[t.odom.name] = states
+    counts[t.robot_description.name] = 1
+    counts[TF_TOPIC] = states * (2 if free else 1)
+    counts[TF_STATIC_TOPIC] = 1
     if sensors is not None:
         from fishtail_twin.ros.sensors import sensor_counts
 
