@@ -15,8 +15,9 @@ apart, so their labels covered the scene). Right, plots against sim time (each s
 ``header.stamp``) of thrust and side force, pump pressure and the joint angles, legends
 beside the plots (a floating legend covers the curves), the residuals of a robot the twin
 follows (``launch --follow``: measured minus predicted joint angles and load-cell forces;
-empty otherwise), and a raw-messages panel on the wrench. Topic names come from ``topics.yaml``, so ``fishtail-twin layout --config DIR``
-makes the layout of a renamed twin. :func:`layout_topics` lists every topic a layout
+empty otherwise), and a raw-messages panel on the wrench. Topic names come from
+``topics.yaml``, so ``fishtail-twin layout --config DIR`` makes the layout of a renamed
+twin. :func:`layout_topics` lists every topic a layout
 names (the tests check them).
 """
 
