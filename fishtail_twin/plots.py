@@ -365,7 +365,11 @@ def write_paper_figures(out: Path, rows: list[dict], fit: ParabolaFit, f0: float
         pair = [with_wake[0], with_wake[-1]] if len(with_wake) > 1 else with_wake
         files.append(
             plot_wake(
-                [(f"{r['pressure_pa'] / 1e3:.0f} kPa", *r["_wake"]) for r in pair],
+                [
+                    (f"{r['pressure_pa'] / 1e3:.0f} kPa", w[0], w[1], w[2])
+                    for r in pair
+                    for w in [r["_wake"]]
+                ],
                 out / "fig10_wake.png",
             )
         )

@@ -32,7 +32,7 @@ def scale_mesh(cfg: TwinConfig, factor: float) -> TwinConfig:
     The sections' count around follows ``fin_panels_spanwise`` (2 x it + 4), so it scales
     with it.
     """
-    changes = {}
+    changes: dict[str, Any] = {}
     for name in _MESH_COUNTS:
         changes[name] = max(1, round(getattr(cfg.hydro, name) * factor))
     return dataclasses.replace(cfg, hydro=dataclasses.replace(cfg.hydro, **changes))
