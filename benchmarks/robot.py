@@ -9,8 +9,8 @@ model, which is what ``launch --sensors --record`` records, bit for bit:
 tests/ros/test_sensors_stage.py). ``fit`` of the three scaled keys runs on a local Dask
 cluster of 2 workers (``--jobs 2``), as the command does, with the stand-in water and
 with the panel method, each against a recording made with the same water; then the lag
-with the three (driven by the pump command), stand-in. Wall time from the start of the
-engine to the result, numba warm-up included.
+with the three, driven by the (logged, noise-free) pump command, with each water. Wall
+time from the start of the engine to the result, numba warm-up included.
 
 **Follow.** A 32 s recording of the twin's own parameters is replayed on ``/robot/...``
 in real time (``fishtail-twin replay``) while ``launch --follow`` runs the twin beside it
@@ -155,11 +155,8 @@ def run(quick: bool = False) -> str:
     ]
     with tempfile.TemporaryDirectory(prefix="fishtail_bench_robot_") as tmp:
         work = Path(tmp)
-        cases = [
-            ("standin", three),
-            ("panel", three),
-            ("standin", f"pump.lag_time_constant_s,{three}"),
-        ]
+        with_lag = f"pump.lag_time_constant_s,{three}"  # driven by the command: no input noise
+        cases = [("standin", three), ("panel", three), ("standin", with_lag), ("panel", with_lag)]
         for water, keys in cases:
             rows, wall, res = _fit(work, water, keys, duration)
             for i, (key, (v, se, truth)) in enumerate(rows.items()):
