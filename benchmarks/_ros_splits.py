@@ -10,8 +10,12 @@ writes the Markdown rows of the split.
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
+import subprocess
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -19,7 +23,7 @@ from typing import Any
 from fishtail_twin.ros.launch import TwinLaunch
 from fishtail_twin.ros.splits import ENV, proc_cpu_s
 
-__all__ = ["Run", "measure", "table", "TABLE_HEAD"]
+__all__ = ["Run", "Beside", "measure", "table", "TABLE_HEAD"]
 
 NODES = ("pump", "dynamics", "hydro")
 
@@ -57,16 +61,62 @@ class Run:
         return self.cpu_total - sum(sp["physics"] for sp in self.nodes.values())
 
 
-def measure(config: Path, duration: float, profile: bool = False, **kw: Any) -> Run:
+@dataclass(frozen=True)
+class Beside:
+    """One more process to run beside the launched twin (its CPU counted in the run's):
+    ``name``, its command, and the topics it publishes that the recorder must have
+    before the run is timed."""
+
+    name: str
+    command: list[str]
+    recorded: list[str]
+
+
+@contextlib.contextmanager
+def _started(beside: Beside | None, twin: TwinLaunch) -> Iterator[subprocess.Popen | None]:
+    if beside is None:
+        yield None
+        return
+    root = Path(__file__).resolve().parents[1]
+    env = dict(twin.env, PYTHONPATH=str(root))
+    proc = subprocess.Popen(
+        beside.command, env=env, cwd=root, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    try:
+        yield proc
+    finally:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
+def _wait_recorded(twin: TwinLaunch, topics: list[str]) -> None:
+    node = twin.node
+
+    def recorded() -> bool:
+        return all(
+            any(i.node_name == "recorder" for i in node.get_subscriptions_info_by_topic(n))
+            for n in topics
+        )
+
+    twin.wait_for(recorded, 30.0, f"the recorder to subscribe to {topics}")
+
+
+def measure(
+    config: Path, duration: float, profile: bool = False, beside: Beside | None = None, **kw: Any
+) -> Run:
     """Launch, warm up 0.2 s, run ``duration`` s more; see the module docstring.
 
     ``profile``: time the nodes' sections (``FISHTAIL_SPLITS=1``; costs some 20-40 us per
-    step), else only their clocks.
+    step), else only their clocks. ``beside``: one more process beside the twin.
     """
     old = os.environ.get(ENV)
     os.environ[ENV] = "1" if profile else "0"
     try:
-        return _measure(config, duration, **kw)
+        return _measure(config, duration, beside, **kw)
     finally:
         if old is None:
             os.environ.pop(ENV)
@@ -74,16 +124,20 @@ def measure(config: Path, duration: float, profile: bool = False, **kw: Any) -> 
             os.environ[ENV] = old
 
 
-def _measure(config: Path, duration: float, **kw: Any) -> Run:
+def _measure(config: Path, duration: float, beside: Beside | None = None, **kw: Any) -> Run:
     composed = bool(kw.get("composed"))
-    with TwinLaunch(config, **kw) as twin:
+    with TwinLaunch(config, **kw) as twin, _started(beside, twin) as proc:
         twin.start()
+        if beside is not None:
+            _wait_recorded(twin, beside.recorded)
         warm = twin.run_until(0.2)
         if not warm.ok:
             raise RuntimeError(warm.message)
         # run_until returns the same (updated) result object: keep the warm-up numbers.
         s0, w0, t0 = warm.steps, warm.wall_time_s, warm.sim_time_s
         pids = {name: twin.procs[name].pid for name in ("recorder",) if name in twin.procs}
+        if proc is not None and beside is not None:
+            pids[beside.name] = proc.pid
         cpu0 = {name: proc_cpu_s(pid) for name, pid in pids.items()}
         me0 = (time.thread_time(), time.process_time())
         res = twin.run_until(0.2 + duration)

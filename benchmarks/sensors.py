@@ -22,19 +22,15 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import signal
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-from benchmarks._ros_splits import Run, measure
+from benchmarks._ros_splits import Beside, Run, measure
 from fishtail_twin.config import SECTIONS, config_variant, load_named_section, write_params_file
-from fishtail_twin.ros.launch import TwinLaunch
 from fishtail_twin.ros.sensors import sensor_topics
-from fishtail_twin.ros.splits import ENV, proc_cpu_s
 
 NAME = "sensors"
 ROOT = Path(__file__).resolve().parents[1]
@@ -49,81 +45,17 @@ def _config(work: Path, model: str) -> Path:
     return out
 
 
-def _own_node(config: Path, duration: float, work: Path, domain: int) -> Run:
-    """A launched run with the sensors node of its own beside it."""
-    os.environ[ENV] = "0"
-    sensors = sensor_topics(load_named_section("sensors", config))
-    with TwinLaunch(
-        config, record=work / f"bag_node_{time.monotonic_ns()}", domain_id=domain
-    ) as twin:
-        env = dict(twin.env, PYTHONPATH=str(ROOT))
-        proc = subprocess.Popen(
-            [sys.executable, "-m", "benchmarks._sensors_node", str(config)],
-            env=env,
-            cwd=ROOT,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-        try:
-            twin.start()
-            node = twin.node
-
-            def recorded() -> bool:
-                return all(
-                    any(i.node_name == "recorder" for i in node.get_subscriptions_info_by_topic(n))
-                    for n in sensors
-                )
-
-            twin.wait_for(recorded, 30.0, "the recorder to subscribe to the sensors node")
-            warm = twin.run_until(0.2)
-            s0, w0, t0 = warm.steps, warm.wall_time_s, warm.sim_time_s
-            pids = {"recorder": twin.procs["recorder"].pid, "sensors node": proc.pid}
-            cpu0 = {n: proc_cpu_s(p) for n, p in pids.items()}
-            me0 = (time.thread_time(), time.process_time())
-            res = twin.run_until(0.2 + duration)
-            if not res.ok:
-                raise RuntimeError(res.message)
-            steps = res.steps - s0
-            cpu1 = {n: proc_cpu_s(p) for n, p in pids.items()}
-            me1 = (time.thread_time(), time.process_time())
-        finally:
-            proc.send_signal(signal.SIGINT)
-            try:
-                proc.wait(10)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-    res = twin.result
-    physics = 0.0
-    for n in ("hydro", "dynamics"):
-        st = res.nodes[n]
-        if not st.physics_calls or st.physics_calls < 2 or st.physics_rest_s is None:
-            raise RuntimeError(f"the {n} node reported no physics timing")
-        physics += st.physics_rest_s / (st.physics_calls - 1)
-    run = Run(
-        wall=(res.wall_time_s - w0) / steps,
-        rtf=(res.sim_time_s - t0) / (res.wall_time_s - w0),
-        physics=physics,
-    )
-    for name in ("pump", "dynamics", "hydro"):
-        sp = res.nodes[name].splits
-        if sp and sp.get("steps"):
-            run.nodes[name] = {k: v / sp["steps"] for k, v in sp.items() if k != "steps"}
-    for name in pids:
-        run.others[name] = (
-            (cpu1[name][0] - cpu0[name][0]) / steps,
-            (cpu1[name][1] - cpu0[name][1]) / steps,
-        )
-    run.others["launcher"] = ((me1[0] - me0[0]) / steps, (me1[1] - me0[1]) / steps)
-    return run
-
-
 def _run(variant: str, config: Path, duration: float, work: Path, domain: int) -> Run:
     bag = work / f"bag_{variant}_{time.monotonic_ns()}"
     if variant == "off":
         return measure(config, duration, record=bag, domain_id=domain)
     if variant == "nodes":
         return measure(config, duration, record=bag, domain_id=domain, sensors=True)
-    return _own_node(config, duration, work, domain)
+    topics = sensor_topics(load_named_section("sensors", config))
+    node = Beside(
+        "sensors node", [sys.executable, "-m", "benchmarks._sensors_node", str(config)], topics
+    )
+    return measure(config, duration, record=bag, domain_id=domain, beside=node)
 
 
 def run(quick: bool = False) -> str:

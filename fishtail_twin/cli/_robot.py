@@ -8,17 +8,20 @@ from typing import Any
 from fishtail_twin.cli._common import add_config_argument
 
 
+def add_map_argument(parser: argparse.ArgumentParser, flag: str, text: str) -> None:
+    """A repeatable ``FLAG NAME=TOPIC`` option."""
+    parser.add_argument(flag, action="append", default=[], metavar="NAME=TOPIC", help=text)
+
+
 def add_recording_arguments(parser: argparse.ArgumentParser) -> None:
     """``--config``, ``--map``, ``--water``, ``--input``, ``--free``, ``--skip``."""
     add_config_argument(parser)
-    parser.add_argument(
+    add_map_argument(
+        parser,
         "--map",
-        action="append",
-        default=[],
-        metavar="NAME=TOPIC",
-        help="the recording's topic for a measurement: NAME is pressure, command, "
-        "joint_states, wrench, hydro_wrench or imu (default: sensors.yaml's topics, then the "
-        "twin's own); repeatable",
+        "the recording's topic for a measurement: NAME is pressure, command, joint_states, "
+        "wrench, hydro_wrench or imu (default: sensors.yaml's topics, then the twin's own); "
+        "repeatable",
     )
     parser.add_argument(
         "--water",

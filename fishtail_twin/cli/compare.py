@@ -8,7 +8,7 @@ import argparse
 import sys
 
 from fishtail_twin.cli._common import print_json
-from fishtail_twin.cli._robot import add_recording_arguments, load_inputs
+from fishtail_twin.cli._robot import add_map_argument, add_recording_arguments, load_inputs
 
 COMMAND = "compare"
 HELP = "compare a recording with another or with the twin: RMS, peak error, phase lag"
@@ -22,9 +22,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--twin", action="store_true", help="the twin (--config) re-run on BAG's input"
     )
     add_recording_arguments(parser)
-    parser.add_argument(
-        "--map2", action="append", default=[], metavar="NAME=TOPIC", help="--map for BAG2"
-    )
+    add_map_argument(parser, "--map2", "--map for BAG2")
     parser.add_argument(
         "--align",
         choices=("stamps", "start", "input"),

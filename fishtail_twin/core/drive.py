@@ -189,6 +189,13 @@ def predict(
     return Prediction(series, steps)
 
 
+def _pump_sensors(pump: PumpState, models: dict, rows: dict) -> None:
+    """The pressure and the command of a step (the pump publishes them at t_1..t_N)."""
+    for name, value in (("pressure", pump.pressure_pa), ("command", pump.command_pa)):
+        if name in models:
+            rows[name].append(models[name].push(np.array([value])))
+
+
 def _run_clamped(cfg, sensors, drive, kind, steps, models, rows) -> None:
     water = make_water(cfg, kind)
     twin = Twin(cfg, water)
@@ -201,10 +208,7 @@ def _run_clamped(cfg, sensors, drive, kind, steps, models, rows) -> None:
     for k in range(steps + 1):
         if k > 0:
             s = twin.step()
-            for name in ("pressure", "command"):
-                if name in models:
-                    value = s.pump.pressure_pa if name == "pressure" else s.pump.command_pa
-                    rows[name].append(models[name].push(np.array([value])))
+            _pump_sensors(s.pump, models, rows)
         if "joint_states" in models:
             rows["joint_states"].append(models["joint_states"].push(s.chain.q))
         if "wrench" in models or "hydro_wrench" in models:
@@ -234,10 +238,7 @@ def _run_free(cfg, sensors, drive, kind, steps, models, rows) -> None:
     for k in range(steps + 1):
         if k > 0:
             s = twin.step()
-            for name in ("pressure", "command"):
-                if name in models:
-                    value = s.pump.pressure_pa if name == "pressure" else s.pump.command_pa
-                    rows[name].append(models[name].push(np.array([value])))
+            _pump_sensors(s.pump, models, rows)
         if "joint_states" in models:
             rows["joint_states"].append(models["joint_states"].push(s.fish.q[3:]))
         if "imu" in models:
@@ -304,21 +305,12 @@ def prediction_spec(
 def run_prediction_spec(spec: dict) -> dict:
     """Run a :func:`prediction_spec` (a pure function of it; never raises for a failing
     run). Returns ``status``, ``record`` ({sensor: values, "sensor/t": times}), the task's
-    wall and CPU time, and for a failure ``error`` and ``traceback``."""
-    import time
-    import traceback
-
+    wall and CPU time, and for a failure ``error`` and ``traceback``
+    (:func:`fishtail_twin.core.sweep.run_task`)."""
     from fishtail_twin.config import from_params
-    from fishtail_twin.core.sweep import code_version, config_from_spec
+    from fishtail_twin.core.sweep import config_from_spec, run_task
 
-    t0, c0 = time.perf_counter(), time.process_time()
-    try:
-        here = code_version()
-        if spec["code_version"] != here:
-            raise InputError(
-                f"this worker runs fishtail_twin code {here}, the fit was made with "
-                f"{spec['code_version']}: install the same commit and libraries everywhere"
-            )
+    def work() -> dict:
         cfg = config_from_spec(spec)
         sensors = from_params(SensorsConfig, spec["sensors"])
         run, d = spec["run"], spec["drive"]
@@ -330,13 +322,6 @@ def run_prediction_spec(spec: dict) -> dict:
         record: dict[str, np.ndarray] = {}
         for name, (t, y) in pred.series.items():
             record[name], record[f"{name}/t"] = y, t
-        out: dict = {"status": "ok", "record": record}
-    except Exception as exc:  # a failing run is a result
-        out = {
-            "status": "failed",
-            "error": f"{type(exc).__name__}: {exc}".splitlines()[0],
-            "traceback": traceback.format_exc(limit=8),
-        }
-    out["task_time_s"] = time.perf_counter() - t0
-    out["task_cpu_s"] = time.process_time() - c0
-    return out
+        return {"record": record}
+
+    return run_task(spec, work, "fit")

@@ -49,6 +49,7 @@ __all__ = [
     "case_key",
     "code_version",
     "run_spec",
+    "run_task",
     "fit_parabola",
     "run_cases",
     "run_sweep",
@@ -238,41 +239,23 @@ def code_version() -> str:
     return f"{__version__}+{digest.hexdigest()[:12]}"
 
 
-def run_spec(spec: Mapping[str, Any]) -> dict[str, Any]:
-    """Run one case; a pure function of ``spec`` (never raises for a failing case).
-
-    Returns:
-        ``status`` ("ok" or "failed"), ``stats`` (the ``simulate --json`` keys), ``record``
-        (time-series arrays), ``wake`` (wake snapshot or None), ``task_time_s`` and
-        ``task_cpu_s`` (this call: wall and CPU time of the process), and for a failure
-        ``error`` (one line) and ``traceback``.
-    """
-    from fishtail_twin.core.scenario import run_case
-    from fishtail_twin.output import wake_snapshot
-
+def run_task(
+    spec: Mapping[str, Any], work: Callable[[], dict[str, Any]], what: str = "sweep"
+) -> dict[str, Any]:
+    """``work()`` as the outcome of a task on ``spec`` (never raises for a failing one):
+    ``status`` "ok" and what ``work`` returned, or "failed" with ``error`` (one line) and
+    ``traceback``; and ``task_time_s``, ``task_cpu_s`` (wall and CPU time of the process).
+    A spec made with another code version fails (the worker's install differs; ``what``
+    names the client's command in the message)."""
     t0, c0 = time.perf_counter(), time.process_time()
     try:
         here = code_version()
         if spec["code_version"] != here:
             raise InputError(
-                f"this worker runs fishtail_twin code {here}, the sweep was made with "
+                f"this worker runs fishtail_twin code {here}, the {what} was made with "
                 f"{spec['code_version']}: install the same commit and libraries everywhere"
             )
-        cfg = config_from_spec(spec)
-        run = spec["run"]
-        case = Case(
-            cycles=run["cycles"],
-            coupling=run["coupling"],
-            water=run["water"],
-            mode=run.get("mode", "clamped"),
-        )
-        result = run_case(cfg, case)
-        out: dict[str, Any] = {
-            "status": "ok",
-            "stats": dict(result.stats),
-            "record": result.record.arrays(),
-            "wake": wake_snapshot(result.twin.state.water),
-        }
+        out: dict[str, Any] = {"status": "ok", **work()}
     except Exception as exc:  # a failing case is a result; the sweep goes on
         out = {
             "status": "failed",
@@ -282,6 +265,37 @@ def run_spec(spec: Mapping[str, Any]) -> dict[str, Any]:
     out["task_time_s"] = time.perf_counter() - t0
     out["task_cpu_s"] = time.process_time() - c0  # < task_time_s when the CPU is shared
     return out
+
+
+def run_spec(spec: Mapping[str, Any]) -> dict[str, Any]:
+    """Run one case; a pure function of ``spec`` (never raises for a failing case).
+
+    Returns:
+        ``status`` ("ok" or "failed"), ``stats`` (the ``simulate --json`` keys), ``record``
+        (time-series arrays), ``wake`` (wake snapshot or None), ``task_time_s`` and
+        ``task_cpu_s`` (this call: wall and CPU time of the process), and for a failure
+        ``error`` (one line) and ``traceback`` (:func:`run_task`).
+    """
+    from fishtail_twin.core.scenario import run_case
+    from fishtail_twin.output import wake_snapshot
+
+    def work() -> dict[str, Any]:
+        cfg = config_from_spec(spec)
+        run = spec["run"]
+        case = Case(
+            cycles=run["cycles"],
+            coupling=run["coupling"],
+            water=run["water"],
+            mode=run.get("mode", "clamped"),
+        )
+        result = run_case(cfg, case)
+        return {
+            "stats": dict(result.stats),
+            "record": result.record.arrays(),
+            "wake": wake_snapshot(result.twin.state.water),
+        }
+
+    return run_task(spec, work)
 
 
 # --------------------------------------------------------------------------- the T = a p^2 fit
