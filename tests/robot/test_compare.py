@@ -20,13 +20,15 @@ SHIFT_S = 100.0
 
 
 def shifted(bag, out, seconds: float):
-    """A copy of ``bag`` with every header stamp (and log time) ``seconds`` later."""
+    """A copy of the sensors of ``bag`` with every header stamp (and log time) ``seconds``
+    later."""
     reader = BagReader(bag)
     dt = int(round(seconds * 1e9))
+    topics = {n: i for n, i in reader.topics().items() if n.startswith("/fishtail/sensors/")}
     with BagWriter(out) as w:
-        for name, info in reader.topics().items():
+        for name, info in topics.items():
             w.add_topic(name, info.type, info.qos)
-        for m in reader.messages():
+        for m in reader.messages(list(topics)):
             msg = deserialize_message(m.data, import_message_type(m.type))
             if hasattr(msg, "header"):
                 ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec + dt
