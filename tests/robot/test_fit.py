@@ -115,7 +115,13 @@ def test_ctrl_c_keeps_what_is_done(robot_bag, twin_config, tmp_path):
     assert (tmp_path / "params" / "chain.yaml").exists()
     runs = len(list((tmp_path / "runs").glob("*.npz")))
     assert runs >= 2
-    again = subprocess.run([*cmd, "--json"], capture_output=True, text=True, timeout=300)
+    # the same command again (stopped early: what counts is that it reuses the runs)
+    again = subprocess.run(
+        [*cmd, "--json", "--max-runs", "3", "--input-noise-runs", "0"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert again.returncode == 0, again.stderr
     assert json.loads(again.stdout)["cached_runs"] >= runs
 
@@ -125,9 +131,10 @@ def test_the_dask_engine_gives_the_same_fit(robot_bag, twin_config, tmp_path, ca
     """Two local Dask workers (the sweep's engine) and this process agree bit for bit."""
     keys = "chain.stiffness_nm_per_rad*,chain.torque_poly_coeffs*"
     results = []
-    for jobs in ("1", "2"):
+    for jobs in ("1", "2"):  # a few steps suffice to compare the two
         code, s, err = fit(capsys, str(robot_bag), "--config", str(twin_config), "--params",
                            keys, "--water", "standin", "--jobs", jobs, "--no-cache",
+                           "--max-runs", "4", "--input-noise-runs", "2",
                            "--out", str(tmp_path / jobs))  # fmt: skip
         assert code == 0, err
         results.append(s)

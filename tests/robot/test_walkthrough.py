@@ -31,7 +31,9 @@ def walkthrough() -> str:
 
 def test_the_walkthrough_runs_on_the_shipped_bag(tmp_path):
     out = tmp_path / "robot"
-    script = "set -euo pipefail\n" + walkthrough().replace("out/robot", str(out))
+    # the follow run shorter than the page's (the bag's whole 18 s): 6 s show it as well
+    block = walkthrough().replace("out/robot", str(out)).replace("--duration 18", "--duration 6")
+    script = "set -euo pipefail\n" + block
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
     done = subprocess.run(
         ["bash", "-c", script], cwd=ROOT, env=env, capture_output=True, text=True, timeout=900
@@ -46,5 +48,5 @@ def test_the_walkthrough_runs_on_the_shipped_bag(tmp_path):
     assert abs(lag["params"]["pump.lag_time_constant_s"] - 0.04) < 0.005
     topics = BagReader(out / "followed").topics()
     for name in ("/fishtail/residual/joint_states", "/fishtail/residual/wrench"):
-        assert topics[name].count > 500
+        assert topics[name].count > 200  # 6 s at 50 Hz, the first 0.1 s aside
     assert (out / "compare_before.png").exists() and (out / "compare_after.png").exists()
